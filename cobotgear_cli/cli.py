@@ -1,0 +1,190 @@
+"""The ``cobotgear`` command line: thin Typer commands over plain functions."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from cobotgear_cli import __version__
+from cobotgear_cli.errors import CobotGearError
+
+app = typer.Typer(
+    name="cobotgear",
+    help="Reproduce and study CobotGear potential-field collision avoidance (UR10, PyBullet).",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+run_app = typer.Typer(help="Run one experiment.", no_args_is_help=True)
+config_app = typer.Typer(help="Inspect experiment configurations.", no_args_is_help=True)
+app.add_typer(run_app, name="run")
+app.add_typer(config_app, name="config")
+
+ConfigOpt = Annotated[
+    Path | None, typer.Option("--config", help="experiment TOML (default: experiments/<name>.toml)")
+]
+SetOpt = Annotated[
+    list[str] | None,
+    typer.Option("--set", help="override KEY=VALUE, dotted key and TOML value; repeatable"),
+]
+SeedOpt = Annotated[int | None, typer.Option("--seed", help="seed (default: the config's)")]
+OutOpt = Annotated[Path | None, typer.Option("--out", help="output directory")]
+WorkersOpt = Annotated[
+    int, typer.Option("--workers", min=1, help="parallel processes (default: all cores)")
+]
+
+
+def _fail(exc: CobotGearError) -> None:
+    typer.secho(f"error: {exc}", fg=typer.colors.RED, err=True)
+    raise typer.Exit(2)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"cobotgear {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="print version")
+    ] = False,
+) -> None:
+    """CobotGear: the paper's controller, its experiments and figures, headless."""
+
+
+def _default_workers() -> int:
+    return max(1, min(os.cpu_count() or 1, 8))
+
+
+def _run_experiment(
+    name: str, config: Path | None, sets: list[str] | None, seed: int | None, out: Path | None,
+    sweep: str | None, values: list[float] | None, workers: int,
+) -> None:
+    from cobotgear_cli.config import load_config
+    from cobotgear_cli.experiment import execute, plan
+    from cobotgear_cli.figures import draw_xy_paths
+
+    t0 = time.perf_counter()
+    try:
+        cfg = load_config(config or name, sets or [])
+        default_out = Path("results") / (f"sweep-{sweep}" if sweep else cfg.experiment.name)
+        p = plan(cfg, out or default_out, seed=seed, sweep=sweep, values=values)
+    except CobotGearError as exc:
+        _fail(exc)
+    label = f"{p.experiment} {'sweep ' + sweep if sweep else 'run'}"
+    with typer.progressbar(length=len(p.runs), label=label, file=sys.stderr) as bar:
+        result = execute(p, workers=workers, on_done=lambda _s: bar.update(1))
+    figs = draw_xy_paths(p.out_dir)
+    df = result.summary
+    cols = ["run_id", "reached_goal", "duration_s", "min_d_ro_m", "min_clearance_m",
+            "max_path_deviation_m", "mode_switches"]
+    typer.echo(df[cols].to_string(index=False, float_format=lambda v: f"{v:.4f}"))
+    typer.echo(f"wrote {p.out_dir}/summary.csv, {len(p.runs)} traces, "
+               f"{', '.join(str(f) for f in figs if f.suffix == '.png')} "
+               f"in {time.perf_counter() - t0:.1f} s")
+
+
+@run_app.command("point-to-point")
+def run_point_to_point(
+    config: ConfigOpt = None, set_: SetOpt = None, seed: SeedOpt = None, out: OutOpt = None,
+    workers: WorkersOpt = _default_workers(),
+) -> None:
+    """Section III: the TCP moves from start to goal past each hand placement."""
+    _run_experiment("point-to-point", config, set_, seed, out, None, None, workers)
+
+
+def _parse_values(text: str | None) -> list[float] | None:
+    if text is None:
+        return None
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise CobotGearError(f"--values {text!r}: expected numbers separated by commas") from None
+
+
+@app.command()
+def sweep(
+    param: Annotated[str, typer.Option("--param", help="theta_obs or d_at")],
+    values: Annotated[
+        str | None, typer.Option("--values", help="comma-separated, e.g. 35,40,45,50")
+    ] = None,
+    config: ConfigOpt = None, set_: SetOpt = None, seed: SeedOpt = None, out: OutOpt = None,
+    workers: WorkersOpt = _default_workers(),
+) -> None:
+    """Experiments 1 and 2: sweep theta_OBS (deg) or d_AT (m) over both hand placements."""
+    try:
+        vals = _parse_values(values)
+    except CobotGearError as exc:
+        _fail(exc)
+    _run_experiment("point-to-point", config, set_, seed, out, param, vals, workers)
+
+
+@app.command()
+def figures(results_dir: Annotated[Path, typer.Argument(help="a run or sweep output dir")]) -> None:
+    """Redraw the figures of RESULTS_DIR from its CSVs, without simulating."""
+    from cobotgear_cli.figures import draw_xy_paths
+
+    try:
+        paths = draw_xy_paths(results_dir)
+    except CobotGearError as exc:
+        _fail(exc)
+    for p in paths:
+        typer.echo(f"wrote {p}")
+
+
+@config_app.command("show")
+def config_show(
+    experiment: Annotated[str, typer.Argument(help="experiment name or TOML path")],
+    set_: SetOpt = None,
+) -> None:
+    """Print the effective configuration of EXPERIMENT as TOML."""
+    from cobotgear_cli.config import load_config
+
+    try:
+        cfg = load_config(experiment, set_ or [])
+    except CobotGearError as exc:
+        _fail(exc)
+    typer.echo(cfg.to_toml())
+
+
+@app.command()
+def bench(
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    repeats: Annotated[int, typer.Option("--repeats", min=100, help="timed samples")] = 2000,
+) -> None:
+    """Measure controller and loop cost as ratios against their bare floors."""
+    from cobotgear_cli.bench import run_bench
+
+    res = run_bench(repeats)
+    if as_json:
+        typer.echo(json.dumps(res.as_dict(), indent=2))
+    else:
+        typer.echo(res.report())
+
+
+@app.command()
+def calibrate(
+    candidates: Annotated[int, typer.Option("--candidates", min=1)] = 200,
+    seed: Annotated[int, typer.Option("--seed")] = 0,
+    out: Annotated[Path, typer.Option("--out")] = Path("results/calibration"),
+    workers: WorkersOpt = _default_workers(),
+) -> None:
+    """Search the uncalibrated gains against claims C1-C4 (see docs/calibration.md)."""
+    from cobotgear_cli.calibration.run import run_calibration
+
+    try:
+        run_calibration(candidates, seed, out, workers)
+    except CobotGearError as exc:
+        _fail(exc)
+
+
+def main() -> None:
+    app()

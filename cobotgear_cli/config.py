@@ -1,0 +1,278 @@
+"""Experiment configuration: TOML files under ``experiments/`` plus ``--set`` overrides.
+
+Every model forbids unknown keys; validation errors become :class:`ConfigError` with a
+one-line message that names the file and the dotted key (and suggests the closest valid
+key for a typo).
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import tomli_w
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from cobotgear_cli.controller.params import ControllerParams
+from cobotgear_cli.errors import ConfigError
+
+Vec3 = tuple[float, float, float]
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def _finite_vec(v: Vec3) -> Vec3:
+    if not all(math.isfinite(x) for x in v):
+        raise ValueError("must be three finite numbers")
+    return v
+
+
+class ExperimentMeta(_Model):
+    """Name and default seed of an experiment."""
+
+    name: str
+    description: str = ""
+    seed: int = Field(0, ge=0, le=2**32 - 1)
+
+
+class TaskConfig(_Model):
+    """Point-to-point task: start and goal of the TCP in the base frame (m)."""
+
+    start: Vec3 = (-0.3, 0.8, 0.7)
+    goal: Vec3 = (0.3, 0.8, 0.7)
+    goal_tolerance_m: float = Field(0.01, gt=0.0, le=0.2)
+    settle_tolerance_m: float = Field(0.002, gt=0.0, le=0.2)
+    timeout_s: float = Field(30.0, gt=0.0, le=3600.0)
+
+    _v = field_validator("start", "goal")(_finite_vec)
+
+
+class RobotConfig(_Model):
+    """The UR10 and where it stands."""
+
+    tool_offset: Vec3 = Field((0.0, 0.0, 0.0), description="TCP offset from tool0, flange frame, m")
+    pedestal_height_m: float = Field(0.8, ge=0.0, le=3.0)
+
+    _v = field_validator("tool_offset")(_finite_vec)
+
+
+class SimConfig(_Model):
+    """Simulation rates (PyBullet DIRECT)."""
+
+    physics_hz: float = Field(240.0, ge=60.0, le=2000.0)
+    control_period_s: float = Field(0.1, gt=0.0, le=1.0, description="paper: T = 100 ms")
+    trace_period_s: float = Field(0.025, gt=0.0, le=1.0)
+    free_drive_damping_nms: float = Field(2.0, ge=0.0, le=100.0)
+
+    @model_validator(mode="after")
+    def _rates(self) -> SimConfig:
+        dt = 1.0 / self.physics_hz
+        for name in ("control_period_s", "trace_period_s"):
+            value = getattr(self, name)
+            if value < dt - 1e-12:
+                raise ValueError(f"{name} ({value} s) is shorter than one physics step ({dt} s)")
+        return self
+
+    @property
+    def steps_per_tick(self) -> int:
+        return max(1, round(self.control_period_s * self.physics_hz))
+
+    @property
+    def steps_per_trace(self) -> int:
+        return max(1, round(self.trace_period_s * self.physics_hz))
+
+
+class Placement(_Model):
+    """A named hand placement (centre, base frame, m)."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9_\-]+$")
+    position: Vec3
+    figure: str = ""
+
+    _v = field_validator("position")(_finite_vec)
+
+
+class HumanConfig(_Model):
+    """The hand: a collision sphere at one of the placements."""
+
+    radius_m: float = Field(0.04, gt=0.0, le=0.3)
+    position: Vec3 | None = Field(None, description="a single placement, scenario 'custom'")
+    placements: tuple[Placement, ...] = ()
+
+    @model_validator(mode="after")
+    def _some(self) -> HumanConfig:
+        if self.position is not None:
+            _finite_vec(self.position)
+        if self.position is None and not self.placements:
+            raise ValueError("give human.position or at least one [[human.placements]]")
+        names = [p.name for p in self.placements]
+        if len(set(names)) != len(names):
+            raise ValueError("human.placements names must be unique")
+        return self
+
+    def scenarios(self) -> tuple[Placement, ...]:
+        if self.position is not None:
+            return (Placement(name="custom", position=self.position),)
+        return self.placements
+
+
+class SweepSpec(_Model):
+    """Default values of a sweep parameter."""
+
+    values: tuple[float, ...]
+
+
+class SweepsConfig(_Model):
+    theta_obs: SweepSpec = SweepSpec(values=(35.0, 40.0, 45.0, 50.0))
+    d_at: SweepSpec = SweepSpec(values=(0.1, 0.2, 0.3))
+
+
+class ExperimentConfig(_Model):
+    """A whole experiment file."""
+
+    experiment: ExperimentMeta
+    task: TaskConfig = TaskConfig()
+    controller: ControllerParams = ControllerParams()
+    robot: RobotConfig = RobotConfig()
+    sim: SimConfig = SimConfig()
+    human: HumanConfig
+    sweeps: SweepsConfig = SweepsConfig()
+
+    def to_toml(self) -> str:
+        return tomli_w.dumps(self.model_dump(mode="json", exclude_none=True))
+
+
+#: Sweep parameter name on the CLI -> dotted config key.
+SWEEP_KEYS = {"theta_obs": "controller.theta_obs_deg", "d_at": "controller.d_at"}
+
+
+def experiments_dir() -> Path:
+    """``experiments/`` of the checkout (next to the package), or of the working directory."""
+    here = Path(__file__).resolve().parent.parent / "experiments"
+    return here if here.is_dir() else Path.cwd() / "experiments"
+
+
+def experiment_path(name_or_path: str | Path) -> Path:
+    p = Path(name_or_path)
+    if p.suffix == ".toml":
+        return p
+    return experiments_dir() / f"{name_or_path}.toml"
+
+
+def _valid_keys(model: type[BaseModel], prefix: str = "") -> list[str]:
+    keys: list[str] = []
+    for name, field in model.model_fields.items():
+        dotted = f"{prefix}{name}"
+        keys.append(dotted)
+        ann = field.annotation
+        if isinstance(ann, type) and issubclass(ann, BaseModel):
+            keys.extend(_valid_keys(ann, dotted + "."))
+    return keys
+
+
+def _suggest(key: str) -> str:
+    close = difflib.get_close_matches(key, _valid_keys(ExperimentConfig), n=1, cutoff=0.5)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _format_error(exc: ValidationError, source: str) -> str:
+    err = exc.errors()[0]
+    loc = ".".join(str(x) for x in err["loc"])
+    msg = err["msg"].removeprefix("Value error, ")
+    if err["type"] == "extra_forbidden":
+        return f"{source}: unknown key '{loc}'{_suggest(loc)}"
+    if err["type"] == "missing":
+        return f"{source}: missing key '{loc}'"
+    where = f"key '{loc}'" if loc else "config"
+    return f"{source}: {where}: {msg}"
+
+
+def parse_set(item: str) -> tuple[str, Any]:
+    """``KEY=VALUE`` with a dotted key and a TOML value (bare words are strings)."""
+    if "=" not in item:
+        raise ConfigError(f"--set {item!r}: expected KEY=VALUE, e.g. controller.d_at=0.25")
+    key, raw = item.split("=", 1)
+    key = key.strip()
+    if not key or any(not part.isidentifier() for part in key.split(".")):
+        raise ConfigError(f"--set {item!r}: invalid key {key!r}")
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        if raw and all(ch.isalnum() or ch in "_-" for ch in raw):
+            value = raw
+        else:
+            raise ConfigError(f"--set {key}: value {raw!r} is not a TOML value") from None
+    return key, value
+
+
+def _apply(data: dict[str, Any], key: str, value: Any) -> None:
+    parts = key.split(".")
+    node = data
+    for part in parts[:-1]:
+        child = node.get(part)
+        if child is None:
+            child = {}
+            node[part] = child
+        if not isinstance(child, dict):
+            raise ConfigError(f"--set {key}: '{part}' is not a table")
+        node = child
+    node[parts[-1]] = value
+    if key == "human.position":
+        node.pop("placements", None)
+
+
+def load_config(
+    name_or_path: str | Path, overrides: list[str] | tuple[str, ...] = ()
+) -> ExperimentConfig:
+    """Load an experiment TOML and apply ``--set`` overrides; raise ConfigError if bad."""
+    path = experiment_path(name_or_path)
+    if not path.is_file():
+        known = sorted(p.stem for p in experiments_dir().glob("*.toml"))
+        raise ConfigError(f"{path}: no such experiment file (known: {', '.join(known)})")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: invalid TOML: {exc}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{path}: cannot read: {exc}") from None
+    return config_from_dict(data, str(path), overrides)
+
+
+def config_from_dict(
+    data: dict[str, Any], source: str, overrides: list[str] | tuple[str, ...] = ()
+) -> ExperimentConfig:
+    """Validate a config mapping (after applying ``--set`` items) into ExperimentConfig."""
+    data = _deep_copy(data)
+    src = source
+    for item in overrides:
+        key, value = parse_set(item)
+        _apply(data, key, value)
+        src = f"{source} with --set"
+    try:
+        return ExperimentConfig.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(_format_error(exc, src)) from None
+
+
+def with_value(config: ExperimentConfig, key: str, value: Any) -> ExperimentConfig:
+    """A copy of ``config`` with one dotted key replaced, validated."""
+    data = config.model_dump(mode="json", exclude_none=True)
+    _apply(data, key, value)
+    try:
+        return ExperimentConfig.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(_format_error(exc, f"{key}={value}")) from None
+
+
+def _deep_copy(data: Any) -> Any:
+    if isinstance(data, dict):
+        return {k: _deep_copy(v) for k, v in data.items()}
+    if isinstance(data, list):
+        return [_deep_copy(v) for v in data]
+    return data

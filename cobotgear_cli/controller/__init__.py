@@ -1,0 +1,25 @@
+"""The pure controller package: it imports neither PyBullet nor the CLI.
+
+It reads one :class:`ControlState` per tick and returns a :class:`ControlOutput`, so that
+the same code can run against a real UR10 later.
+"""
+
+from cobotgear_cli.controller.base import Controller
+from cobotgear_cli.controller.cobotgear import CobotGearController
+from cobotgear_cli.controller.modes import Mode, ModeSelector
+from cobotgear_cli.controller.output import ControlOutput
+from cobotgear_cli.controller.params import ControllerParams
+from cobotgear_cli.controller.state import ControlState, HandEstimate, JointLimits, RobotState
+
+__all__ = [
+    "CobotGearController",
+    "ControlOutput",
+    "ControlState",
+    "Controller",
+    "ControllerParams",
+    "HandEstimate",
+    "JointLimits",
+    "Mode",
+    "ModeSelector",
+    "RobotState",
+]

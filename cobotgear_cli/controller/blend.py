@@ -1,0 +1,38 @@
+"""Blend of the position and avoidance velocities, paper eqs. (13) and (16).
+
+Printed: v = v_PC (1 - e^{tau rho(x_R, r_O)}) + v_rep e^{tau rho(x_R, x_O)} with
+tau = 20 cm^-1. As printed the weight exceeds 1 for every rho > 0, and "r_O" is
+undefined; the tool reads both rho as the TCP-obstacle distance d_RO and uses a decaying
+exponential (docs/interpretation.md, I2 and I3). The reading is ``params.blend``:
+
+- ``exp_rate``: w = exp(-tau rho), tau in 1/m;
+- ``exp_rate_shifted``: w = exp(-tau (rho - d_ACT)), clipped to 1: weight 1 where free
+  drive takes over, decaying outward;
+- ``exp_length``: w = exp(-rho / lambda), "tau = 20 cm^-1" read as the decay length
+  lambda = 20 cm (``blend_length_m``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cobotgear_cli.controller.params import ControllerParams
+
+
+def blend_weight(rho_m: float, params: ControllerParams) -> float:
+    """The avoidance weight w in [0, 1]; non-increasing in rho."""
+    rho = rho_m if rho_m > 0.0 else 0.0
+    if params.blend == "exp_rate":
+        w = math.exp(-params.tau_per_m * rho)
+    elif params.blend == "exp_rate_shifted":
+        w = math.exp(-params.tau_per_m * max(rho - params.d_act, 0.0))
+    else:
+        w = math.exp(-rho / params.blend_length_m)
+    return min(max(w, 0.0), 1.0)
+
+
+def blend_velocity(v_pc: np.ndarray, v_rep: np.ndarray, weight: float) -> np.ndarray:
+    """Eqs. (13) and (16): v = v_PC (1 - w) + v_rep w."""
+    return (1.0 - weight) * v_pc + weight * v_rep

@@ -1,0 +1,114 @@
+"""The paper's controller (section II-B): position control, two-type APF avoidance, and
+free drive, chosen by the behaviour tree of Fig. 2."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cobotgear_cli.controller.blend import blend_velocity, blend_weight
+from cobotgear_cli.controller.joint_mapping import map_to_joints, orientation_error
+from cobotgear_cli.controller.modes import Mode, ModeSelector
+from cobotgear_cli.controller.output import ControlOutput
+from cobotgear_cli.controller.params import ControllerParams
+from cobotgear_cli.controller.position import position_error, position_velocity, saturate
+from cobotgear_cli.controller.repulsive import repulsive_force, repulsive_velocity
+from cobotgear_cli.controller.state import ControlState, HandEstimate, JointLimits
+
+_ZERO3 = np.zeros(3)
+_ZERO6 = np.zeros(6)
+
+
+def usable_hand(hand: HandEstimate | None, t_s: float, timeout_s: float) -> np.ndarray | None:
+    """The hand position if the estimate is valid, finite and fresh, else None."""
+    if hand is None or not hand.valid:
+        return None
+    p = hand.position_in_base
+    if p.shape != (3,) or not np.all(np.isfinite(p)):
+        return None
+    if not math.isfinite(hand.stamp_s) or t_s - hand.stamp_s > timeout_s:
+        return None
+    return p
+
+
+class CobotGearController:
+    """Position controller + type-1/type-2 APF avoidance + free drive (paper, Fig. 2)."""
+
+    name = "cobotgear"
+
+    def __init__(self, params: ControllerParams, limits: JointLimits):
+        self.params = params
+        self.limits = limits
+        self.selector = ModeSelector(params.d_at, params.d_act, params.d_dct, params.theta_obs_deg)
+        self._last_v = np.zeros(3)
+
+    def reset(self) -> None:
+        self.selector.reset()
+        self._last_v = np.zeros(3)
+
+    def _stop(self, mode: Mode, d_ro: float) -> ControlOutput:
+        self._last_v = np.zeros(3)
+        return ControlOutput(_ZERO6.copy(), mode, _ZERO3.copy(), d_ro, float("nan"), 0.0, 0.0, 0.0)
+
+    def step(self, state: ControlState) -> ControlOutput:
+        p = self.params
+        robot = state.robot
+        tcp = robot.tcp_in_base
+        hand = usable_hand(state.hand, state.t_s, p.hand_timeout_s)
+        if hand is None or not np.all(np.isfinite(robot.q)) or not np.all(np.isfinite(tcp)):
+            self.selector.select(None, 0.0)
+            return self._stop(Mode.PROTECTIVE_STOP, float("nan"))
+
+        x_ro = hand - tcp
+        d_ro = float(np.linalg.norm(x_ro))
+        n_ro = x_ro / d_ro if d_ro > 1e-9 else np.array([0.0, 0.0, -1.0])
+
+        error = position_error(tcp, state.goal_in_base)
+        v_pc = position_velocity(error, state.goal_velocity_in_base, p)
+
+        v_r = robot.tcp_velocity_in_base if p.velocity_source == "measured" else self._last_v
+        if not np.all(np.isfinite(v_r)):
+            v_r = _ZERO3
+        speed_r = float(np.linalg.norm(v_r))
+        if speed_r > p.v_rest_mps:
+            v_dir = v_r
+            cos_angle = float(v_r @ n_ro) / speed_r
+        else:  # v_R undefined at rest: use the position controller's intent (I5)
+            v_dir = v_pc
+            speed_pc = float(np.linalg.norm(v_pc))
+            cos_angle = float(v_pc @ n_ro) / speed_pc if speed_pc > p.v_rest_mps else -1.0
+
+        mode = self.selector.select(d_ro, cos_angle)
+        if mode is Mode.FREE_DRIVE:
+            return self._stop(Mode.FREE_DRIVE, d_ro)
+
+        weight = 0.0
+        degenerate = False
+        if mode is Mode.POSITION:
+            v = v_pc
+        else:
+            dist_goal = float(np.linalg.norm(error))
+            n_rg = -error / dist_goal if dist_goal > 1e-9 else _ZERO3
+            force = repulsive_force(
+                mode is Mode.AVOID_TYPE1, n_ro, d_ro, v_dir, n_rg, tcp, p
+            )
+            degenerate = force.degenerate
+            v_rep = repulsive_velocity(v_r, force.total, p)
+            weight = blend_weight(d_ro, p)
+            v = blend_velocity(v_pc, v_rep, weight)
+        v = saturate(v, p.v_max)
+
+        omega = saturate(
+            p.k_ori * orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base),
+            p.omega_max_radps,
+        )
+        twist = np.concatenate((v, omega))
+        cmd = map_to_joints(
+            robot.jacobian_in_base, twist, self.limits.speed_radps, p.dls_lambda_max, p.dls_w0
+        )
+        v_out = v * cmd.scale
+        self._last_v = v_out
+        return ControlOutput(
+            cmd.dq_radps, mode, v_out, d_ro, cos_angle, weight, cmd.scale, cmd.damping, degenerate
+        )

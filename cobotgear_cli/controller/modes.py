@@ -1,0 +1,68 @@
+"""Mode selection: the behaviour tree of the paper's Fig. 2, as an explicit selector.
+
+Read top to bottom, first match wins:
+
+1. no usable hand estimate            -> PROTECTIVE_STOP (safe stop, never motion)
+2. free drive latched, d_RO <= d_DCT  -> FREE_DRIVE  (hysteresis: leave only above d_DCT)
+3. d_RO <= d_ACT                      -> FREE_DRIVE  (latch)
+4. d_RO <= d_AT                       -> AVOID_TYPE1 if angle(v_R, n_RO) < theta_OBS
+                                         else AVOID_TYPE2
+5. otherwise                          -> POSITION
+
+At the exact thresholds the more protective branch is taken (docs/interpretation.md).
+"""
+
+from __future__ import annotations
+
+from enum import Enum
+
+
+class Mode(str, Enum):
+    """Controller mode, as written in the ``mode`` column of traces."""
+
+    POSITION = "position"
+    AVOID_TYPE1 = "avoid_type1"
+    AVOID_TYPE2 = "avoid_type2"
+    FREE_DRIVE = "free_drive"
+    PROTECTIVE_STOP = "protective_stop"
+
+
+class ModeSelector:
+    """Stateful selector: it only remembers whether free drive is latched."""
+
+    __slots__ = ("_d_at", "_d_act", "_d_dct", "_cos_theta", "free_drive_latched")
+
+    def __init__(self, d_at_m: float, d_act_m: float, d_dct_m: float, theta_obs_deg: float):
+        import math
+
+        if not (0.0 < d_act_m < d_dct_m) or not (d_act_m < d_at_m):
+            raise ValueError("need 0 < d_act < d_dct and d_act < d_at")
+        if not 0.0 < theta_obs_deg < 180.0:
+            raise ValueError("theta_obs_deg must lie in (0, 180)")
+        self._d_at = d_at_m
+        self._d_act = d_act_m
+        self._d_dct = d_dct_m
+        self._cos_theta = math.cos(math.radians(theta_obs_deg))
+        self.free_drive_latched = False
+
+    def reset(self) -> None:
+        self.free_drive_latched = False
+
+    def select(self, d_ro_m: float | None, cos_angle: float) -> Mode:
+        """Pick the mode from d_RO (None: no usable hand estimate) and cos(angle(v_R, n_RO)).
+
+        The obstacle is type 1 (imminent) when the angle is below theta_OBS, that is when
+        cos(angle) > cos(theta_OBS).
+        """
+        if d_ro_m is None:
+            return Mode.PROTECTIVE_STOP
+        if self.free_drive_latched:
+            if d_ro_m <= self._d_dct:
+                return Mode.FREE_DRIVE
+            self.free_drive_latched = False
+        if d_ro_m <= self._d_act:
+            self.free_drive_latched = True
+            return Mode.FREE_DRIVE
+        if d_ro_m <= self._d_at:
+            return Mode.AVOID_TYPE1 if cos_angle > self._cos_theta else Mode.AVOID_TYPE2
+        return Mode.POSITION

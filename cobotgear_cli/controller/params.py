@@ -1,0 +1,83 @@
+"""Controller parameters: every gain and threshold of section II-B, with its unit.
+
+The paper gives values for v_max, d_AT, d_ACT, d_DCT, theta_OBS, tau and T, but none for
+k_PC1, k_PC2, k_CA1..3 or k_rep; the defaults below for those are the calibrated ones
+(``cobotgear calibrate``, recorded in ``experiments/calibration.toml``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+BlendForm = Literal["exp_rate", "exp_rate_shifted", "exp_length"]
+TanhForm = Literal["elementwise", "norm"]
+VelocitySource = Literal["measured", "commanded"]
+
+
+class ControllerParams(BaseModel):
+    """Gains and thresholds of the CobotGear controller (paper section II-B).
+
+    Distances in metres, speeds in m/s, angles in degrees, as the key names say where
+    the issue's fixed names (``d_at``, ``d_act``, ``d_dct``) do not.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    v_max: float = Field(0.2, gt=0.0, le=2.0, description="TCP speed limit, m/s (paper: 0.2)")
+    d_at: float = Field(0.2, gt=0.0, le=2.0, description="avoidance threshold d_AT, m")
+    d_act: float = Field(0.05, gt=0.0, le=2.0, description="free-drive activation d_ACT, m")
+    d_dct: float = Field(0.2, gt=0.0, le=2.0, description="free-drive deactivation d_DCT, m")
+    theta_obs_deg: float = Field(45.0, gt=0.0, lt=180.0, description="obstacle angle, deg")
+    tau_per_m: float = Field(
+        20.0, gt=0.0, le=1000.0, description="blend attenuation tau, 1/m (paper: 20 'cm^-1')"
+    )
+    blend_length_m: float = Field(
+        0.2, gt=0.0, le=10.0, description="decay length of the exp_length blend, m"
+    )
+    blend: BlendForm = Field(
+        "exp_rate_shifted", description="reading of the blend weight of eqs. (13) and (16)"
+    )
+    tanh_form: TanhForm = Field("elementwise", description="reading of tanh in eq. (2)")
+    k_pc1: float = Field(0.2, gt=0.0, le=2.0, description="position gain k_PC1, m/s")
+    k_pc2: float = Field(10.0, gt=0.0, le=1000.0, description="position gain k_PC2, 1/m")
+    k_ca1: float = Field(0.0005, ge=0.0, le=1.0, description="radial gain k_CA1, m^3/s^2")
+    k_ca2: float = Field(0.0005, ge=0.0, le=1.0, description="rotational gain k_CA2, m^3/s^2")
+    k_ca3: float = Field(0.0005, ge=0.0, le=1.0, description="rotational gain k_CA3, m^3/s^2")
+    k_rep: float = Field(1.0, gt=0.0, le=100.0, description="force-to-velocity k_rep = T/m, s")
+    rho_min_m: float = Field(0.01, gt=0.0, le=0.5, description="floor of rho in 1/rho^2, m")
+    v_rest_mps: float = Field(
+        0.005, gt=0.0, le=0.5, description="below this TCP speed v_R counts as undefined, m/s"
+    )
+    velocity_source: VelocitySource = Field(
+        "measured", description="v_R: measured TCP velocity, or the last command"
+    )
+    k_ori: float = Field(2.0, ge=0.0, le=50.0, description="orientation-hold gain, 1/s")
+    omega_max_radps: float = Field(0.5, gt=0.0, le=10.0, description="tool angular speed cap")
+    dls_lambda_max: float = Field(0.05, ge=0.0, le=1.0, description="max DLS damping")
+    hand_timeout_s: float = Field(
+        0.1, gt=0.0, le=10.0, description="hand samples older than this count as lost, s"
+    )
+    dls_w0: float = Field(
+        0.01, gt=0.0, le=1.0, description="manipulability below which damping starts"
+    )
+
+    @model_validator(mode="after")
+    def _consistent(self) -> ControllerParams:
+        for name in type(self).model_fields:
+            value = getattr(self, name)
+            if isinstance(value, float) and not math.isfinite(value):
+                raise ValueError(f"{name} must be finite")
+        if self.d_dct <= self.d_act:
+            raise ValueError(
+                f"d_dct ({self.d_dct} m) must be greater than d_act ({self.d_act} m)"
+            )
+        if self.d_at <= self.d_act:
+            raise ValueError(f"d_at ({self.d_at} m) must be greater than d_act ({self.d_act} m)")
+        return self
+
+    @property
+    def cos_theta_obs(self) -> float:
+        return math.cos(math.radians(self.theta_obs_deg))

@@ -1,0 +1,71 @@
+"""The one read-only state object every controller term reads.
+
+All positions are in UR's robot base frame (URDF link ``base``), in metres; velocities in
+m/s and rad/s. The arrays are not copied: treat them as read-only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True, slots=True)
+class HandEstimate:
+    """What the tracker reports of the hand centre (never the ground truth).
+
+    ``stamp_s`` is the simulation time at which the sample was taken; ``valid`` is False
+    when the tracker reports no pose at all.
+    """
+
+    position_in_base: np.ndarray
+    stamp_s: float
+    valid: bool = True
+
+
+@dataclass(frozen=True, slots=True)
+class RobotState:
+    """Robot configuration with its kinematics already computed.
+
+    ``jacobian_in_base`` is the 6x6 TCP Jacobian, linear rows first, expressed in the base
+    frame at the TCP origin (pinocchio's LOCAL_WORLD_ALIGNED, rotated into ``base``).
+    """
+
+    q: np.ndarray
+    dq: np.ndarray
+    tcp_in_base: np.ndarray
+    tcp_rot_in_base: np.ndarray
+    jacobian_in_base: np.ndarray
+    tcp_velocity_in_base: np.ndarray
+
+
+@dataclass(frozen=True, slots=True)
+class ControlState:
+    """Everything a controller tick may read: time, robot, hand estimate and goal."""
+
+    t_s: float
+    robot: RobotState
+    hand: HandEstimate | None
+    goal_in_base: np.ndarray
+    goal_rot_in_base: np.ndarray
+    goal_velocity_in_base: np.ndarray
+
+
+@dataclass(frozen=True, slots=True)
+class JointLimits:
+    """Joint speed limits (rad/s) and position limits (rad) the output must respect."""
+
+    speed_radps: np.ndarray
+    lower_rad: np.ndarray
+    upper_rad: np.ndarray
+
+    def __post_init__(self) -> None:
+        for name in ("speed_radps", "lower_rad", "upper_rad"):
+            value = np.asarray(getattr(self, name), dtype=float)
+            if value.shape != (6,) or not np.all(np.isfinite(value)):
+                raise ValueError(f"JointLimits.{name} must be 6 finite numbers")
+        if np.any(self.speed_radps <= 0.0):
+            raise ValueError("JointLimits.speed_radps must be positive")
+        if np.any(self.lower_rad >= self.upper_rad):
+            raise ValueError("JointLimits.lower_rad must be below upper_rad")

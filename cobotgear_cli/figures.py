@@ -1,0 +1,114 @@
+"""Figures redrawn from a results directory's CSVs alone (no simulation).
+
+The equivalents of the paper's Figs. 5 and 6: TCP paths in the XY plane of the base
+frame, one line per parameter value, the hand as a circle with its d_AT zone, start and
+goal marked, equal axes.
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+from cobotgear_cli.errors import InputFileError  # noqa: E402
+from cobotgear_cli.outputs import atomic_write_bytes  # noqa: E402
+
+SUMMARY_COLUMNS = ("run_id", "scenario", "sweep", "theta_obs_deg", "d_at_m", "hand_x", "hand_y")
+TRACE_COLUMNS = ("t", "mode", "tcp_x", "tcp_y", "goal_x", "goal_y")
+_TITLES = {
+    "theta_obs": ("Fig. 5 equivalent: path vs theta_OBS", "theta_obs_deg", "θ_OBS = {:g}°"),
+    "d_at": ("Fig. 6 equivalent: path vs d_AT", "d_at_m", "d_AT = {:g} m"),
+    "none": ("TCP paths", "theta_obs_deg", "θ_OBS = {:g}°"),
+}
+FIGURE_NAMES = {"theta_obs": "fig5_theta_obs", "d_at": "fig6_d_at", "none": "xy_paths"}
+
+
+def read_csv(path: Path, required: tuple[str, ...]) -> pd.DataFrame:
+    """Read a CSV the tool wrote; InputFileError names the file and what is wrong."""
+    if not path.is_file():
+        raise InputFileError(f"{path}: file not found")
+    try:
+        df = pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise InputFileError(f"{path}: not a readable CSV ({str(exc).splitlines()[0]})") from None
+    missing = [c for c in required if c not in df.columns]
+    if missing:
+        raise InputFileError(f"{path}: missing column(s) {', '.join(missing)}")
+    if df.empty:
+        raise InputFileError(f"{path}: no rows")
+    return df
+
+
+def load_results(results_dir: Path) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
+    if not results_dir.is_dir():
+        raise InputFileError(f"{results_dir}: not a results directory")
+    summary = read_csv(results_dir / "summary.csv", SUMMARY_COLUMNS)
+    traces = {
+        rid: read_csv(results_dir / "runs" / str(rid) / "trace.csv", TRACE_COLUMNS)
+        for rid in summary["run_id"]
+    }
+    return summary, traces
+
+
+def _save(fig: plt.Figure, out: Path, name: str) -> list[Path]:
+    paths = []
+    for ext in ("png", "pdf"):
+        buf = io.BytesIO()
+        meta = {"Software": "cobotgear"} if ext == "png" else {"Creator": "cobotgear", "CreationDate": None}
+        fig.savefig(buf, format=ext, dpi=150, bbox_inches="tight", metadata=meta)
+        path = out / f"{name}.{ext}"
+        atomic_write_bytes(path, buf.getvalue())
+        paths.append(path)
+    plt.close(fig)
+    return paths
+
+
+def draw_xy_paths(results_dir: Path, hand_radius_m: float | None = None) -> list[Path]:
+    """Draw the XY-path figure of a run or sweep directory; returns the files written."""
+    summary, traces = load_results(results_dir)
+    sweep = str(summary["sweep"].iloc[0])
+    title, col, fmt = _TITLES.get(sweep, _TITLES["none"])
+    radius = hand_radius_m
+    if radius is None:
+        radius = float(summary["hand_radius_m"].iloc[0]) if "hand_radius_m" in summary else 0.04
+    scenarios = list(dict.fromkeys(summary["scenario"]))
+    fig, axes = plt.subplots(
+        len(scenarios), 1, figsize=(7.0, 3.2 * len(scenarios)), squeeze=False, sharex=True
+    )
+    cmap = plt.get_cmap("viridis")
+    for ax, sc in zip(axes[:, 0], scenarios, strict=True):
+        rows = summary[summary["scenario"] == sc].sort_values(col)
+        n = len(rows)
+        hand = (float(rows["hand_x"].iloc[0]), float(rows["hand_y"].iloc[0]))
+        ax.add_patch(Circle(hand, radius, color="tab:red", alpha=0.6, label="hand"))
+        for i, (_, r) in enumerate(rows.iterrows()):
+            colour = cmap(i / max(n - 1, 1) * 0.9)
+            tr = traces[r["run_id"]]
+            ax.plot(tr["tcp_x"], tr["tcp_y"], color=colour, lw=1.6, label=fmt.format(r[col]))
+            if sweep == "d_at" or i == 0:
+                ax.add_patch(
+                    Circle(hand, float(r["d_at_m"]), fill=False, ls="--", lw=0.9,
+                           color=colour if sweep == "d_at" else "tab:red",
+                           label=None if sweep == "d_at" else f"d_AT zone ({r['d_at_m']:g} m)")
+                )
+            free = tr[tr["mode"] == "free_drive"]
+            if len(free):
+                ax.plot(free["tcp_x"], free["tcp_y"], "x", color=colour, ms=4)
+        tr0 = traces[rows["run_id"].iloc[0]]
+        ax.plot(tr0["tcp_x"].iloc[0], tr0["tcp_y"].iloc[0], "ks", ms=6, label="start")
+        ax.plot(tr0["goal_x"].iloc[0], tr0["goal_y"].iloc[0], "k*", ms=10, label="goal")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_ylabel("y (m, base frame)")
+        ax.set_title(f"{sc}: hand at ({hand[0]:.2f}, {hand[1]:.2f}) m", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    axes[-1, 0].set_xlabel("x (m, base frame)")
+    fig.suptitle(f"{title} (XY plane, drawn by cobotgear from {results_dir.name}/)", fontsize=10)
+    return _save(fig, results_dir / "figures", FIGURE_NAMES.get(sweep, "xy_paths"))

@@ -1,0 +1,98 @@
+"""Per-run metrics from a trace: the columns of ``summary.csv``."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from cobotgear_cli.controller import Mode
+from cobotgear_cli.sim.runner import RunOutcome
+
+
+@dataclass(frozen=True, slots=True)
+class RunSummary:
+    """One row of ``summary.csv`` (distances m, times s, angles deg)."""
+
+    run_id: str
+    experiment: str
+    scenario: str
+    sweep: str
+    theta_obs_deg: float
+    d_at_m: float
+    d_act_m: float
+    d_dct_m: float
+    seed: int
+    hand_x: float
+    hand_y: float
+    hand_z: float
+    hand_radius_m: float
+    reached_goal: bool
+    duration_s: float
+    final_error_m: float
+    path_length_m: float
+    min_d_ro_m: float
+    min_clearance_m: float
+    contact_steps: int
+    max_path_deviation_m: float
+    time_position_s: float
+    time_avoid_type1_s: float
+    time_avoid_type2_s: float
+    time_free_drive_s: float
+    time_protective_stop_s: float
+    mode_switches: int
+
+    def as_row(self) -> dict[str, object]:
+        return asdict(self)
+
+
+def deviation_from_segment(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance of each point (N x 3) to the segment a-b."""
+    ab = b - a
+    s = np.clip(((points - a) @ ab) / float(ab @ ab), 0.0, 1.0)
+    return np.linalg.norm(points - (a + s[:, None] * ab), axis=1)
+
+
+def summarize(outcome: RunOutcome, sweep: str) -> RunSummary:
+    spec = outcome.spec
+    cfg = spec.config
+    tr = outcome.trace
+    tcp = tr[["tcp_x", "tcp_y", "tcp_z"]].to_numpy()
+    steps = np.linalg.norm(np.diff(tcp, axis=0), axis=1)
+    dev = deviation_from_segment(tcp, np.array(cfg.task.start), np.array(cfg.task.goal))
+    period = cfg.sim.steps_per_tick / cfg.sim.physics_hz
+    modes = outcome.tick_modes
+    count = {m: 0 for m in Mode}
+    for m in modes:
+        count[Mode(m)] += 1
+    switches = sum(a != b for a, b in zip(modes, modes[1:], strict=False))
+    c = cfg.controller
+    return RunSummary(
+        run_id=spec.run_id,
+        experiment=spec.experiment,
+        scenario=spec.scenario.name,
+        sweep=sweep,
+        theta_obs_deg=c.theta_obs_deg,
+        d_at_m=c.d_at,
+        d_act_m=c.d_act,
+        d_dct_m=c.d_dct,
+        seed=spec.seed,
+        hand_x=spec.scenario.position[0],
+        hand_y=spec.scenario.position[1],
+        hand_z=spec.scenario.position[2],
+        hand_radius_m=cfg.human.radius_m,
+        reached_goal=outcome.reached_goal,
+        duration_s=outcome.duration_s,
+        final_error_m=round(outcome.final_error_m, 9),
+        path_length_m=float(steps.sum()),
+        min_d_ro_m=float(tr["d_ro"].min()),
+        min_clearance_m=float(tr["clearance"].min()),
+        contact_steps=outcome.contact_steps,
+        max_path_deviation_m=float(dev.max()),
+        time_position_s=round(count[Mode.POSITION] * period, 9),
+        time_avoid_type1_s=round(count[Mode.AVOID_TYPE1] * period, 9),
+        time_avoid_type2_s=round(count[Mode.AVOID_TYPE2] * period, 9),
+        time_free_drive_s=round(count[Mode.FREE_DRIVE] * period, 9),
+        time_protective_stop_s=round(count[Mode.PROTECTIVE_STOP] * period, 9),
+        mode_switches=switches,
+    )

@@ -1,0 +1,158 @@
+"""UR10 kinematic model (pinocchio), everything expressed in UR's base frame.
+
+The URDF of example-robot-data roots the tree at ``world``/``base_link``; UR's controller
+reports poses in the ``base`` link, rotated pi about z from ``base_link``. This module
+hides that: every position and Jacobian it returns is in ``base``. The TCP is ``tool0``
+plus ``tool_offset_in_flange`` (m, in the flange frame).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from cobotgear_cli.controller.state import JointLimits
+from cobotgear_cli.errors import UnreachableError
+from cobotgear_cli.robot.urdf import ur10_urdf
+
+#: UR10 CB3 joint speed limits, rad/s (ur_description joint_limits.yaml, UR10 manual):
+#: base and shoulder 120 deg/s, elbow and wrists 180 deg/s.
+UR10_SPEED_LIMITS_RADPS = np.array([2.0944, 2.0944, 3.1416, 3.1416, 3.1416, 3.1416])
+#: Elbow-up, tool-down seed for inverse kinematics (rad); its pan angle is re-aimed.
+ELBOW_UP_SEED_RAD = np.array([0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0])
+JOINT_NAMES = (
+    "shoulder_pan_joint",
+    "shoulder_lift_joint",
+    "elbow_joint",
+    "wrist_1_joint",
+    "wrist_2_joint",
+    "wrist_3_joint",
+)
+
+
+@dataclass(frozen=True, slots=True)
+class Kinematics:
+    """TCP pose and Jacobian at one configuration, in the base frame."""
+
+    tcp_in_base: np.ndarray
+    tcp_rot_in_base: np.ndarray
+    jacobian_in_base: np.ndarray
+
+
+class UR10Model:
+    """Pinocchio model of example-robot-data's UR10 with a TCP frame."""
+
+    def __init__(self, tool_offset_in_flange: tuple[float, float, float] = (0.0, 0.0, 0.0)):
+        self.model = pin.buildModelFromUrdf(str(ur10_urdf()))
+        self.data = self.model.createData()
+        tool0 = self.model.getFrameId("tool0")
+        f = self.model.frames[tool0]
+        offset = pin.SE3(np.eye(3), np.asarray(tool_offset_in_flange, dtype=float))
+        self.tcp_frame = self.model.addFrame(
+            pin.Frame("tcp", f.parentJoint, tool0, f.placement * offset, pin.FrameType.OP_FRAME)
+        )
+        self.data = self.model.createData()
+        self.tool_offset_in_flange = np.asarray(tool_offset_in_flange, dtype=float)
+        pin.framesForwardKinematics(self.model, self.data, np.zeros(6))
+        base = self.data.oMf[self.model.getFrameId("base")]
+        self._r_wb = base.rotation.copy()  # base frame axes in the pinocchio world
+        self._r_bw = self._r_wb.T.copy()
+        self._t_wb = base.translation.copy()
+        self._big_r = np.zeros((6, 6))
+        self._big_r[:3, :3] = self._r_bw
+        self._big_r[3:, 3:] = self._r_bw
+        eff = np.asarray(self.model.effortLimit, dtype=float)
+        self.effort_limits_nm = eff.copy()
+        self.limits = JointLimits(
+            speed_radps=UR10_SPEED_LIMITS_RADPS.copy(),
+            lower_rad=np.asarray(self.model.lowerPositionLimit, dtype=float).copy(),
+            upper_rad=np.asarray(self.model.upperPositionLimit, dtype=float).copy(),
+        )
+
+    # -- frames -----------------------------------------------------------------------
+    def world_to_base(self, p_world: np.ndarray) -> np.ndarray:
+        """Point in pinocchio's root frame (``base_link``) to UR's base frame."""
+        return self._r_bw @ (p_world - self._t_wb)
+
+    @property
+    def base_rotation_in_root(self) -> np.ndarray:
+        return self._r_wb
+
+    # -- kinematics ---------------------------------------------------------------------
+    def kinematics(self, q: np.ndarray) -> Kinematics:
+        """FK and the 6x6 TCP Jacobian (linear rows first), in the base frame."""
+        m, d = self.model, self.data
+        pin.forwardKinematics(m, d, q)
+        pose = pin.updateFramePlacement(m, d, self.tcp_frame)
+        jac = pin.computeFrameJacobian(m, d, q, self.tcp_frame, pin.LOCAL_WORLD_ALIGNED)
+        return Kinematics(
+            self._r_bw @ (pose.translation - self._t_wb),
+            self._r_bw @ pose.rotation,
+            self._big_r @ jac,
+        )
+
+    def frame_position_in_base(self, q: np.ndarray, frame: str) -> np.ndarray:
+        pin.framesForwardKinematics(self.model, self.data, q)
+        return self.world_to_base(self.data.oMf[self.model.getFrameId(frame)].translation)
+
+    def gravity_torques(self, q: np.ndarray) -> np.ndarray:
+        """Generalized gravity g(q), N m (for gravity-compensated free drive)."""
+        return pin.computeGeneralizedGravity(self.model, self.data, q).copy()
+
+    # -- inverse kinematics --------------------------------------------------------------
+    def tool_down_rotation(self, position_in_base: np.ndarray) -> np.ndarray:
+        """The seed's tool-down orientation with the pan re-aimed at ``position_in_base``."""
+        return self.kinematics(self.aimed_seed(position_in_base)).tcp_rot_in_base
+
+    def aimed_seed(self, position_in_base: np.ndarray) -> np.ndarray:
+        """The elbow-up seed, its pan joint turned so the arm faces the target."""
+        seed = ELBOW_UP_SEED_RAD.copy()
+        tcp = self.kinematics(seed).tcp_in_base
+        seed[0] += math.atan2(position_in_base[1], position_in_base[0]) - math.atan2(
+            tcp[1], tcp[0]
+        )
+        seed[0] = math.atan2(math.sin(seed[0]), math.cos(seed[0]))
+        return seed
+
+    def inverse_kinematics(
+        self,
+        position_in_base: np.ndarray,
+        rotation_in_base: np.ndarray,
+        seed: np.ndarray,
+        tol_m: float = 1e-5,
+        max_iter: int = 300,
+    ) -> np.ndarray:
+        """Damped Newton IK for the full TCP pose; raises UnreachableError if it fails."""
+        from cobotgear_cli.controller.joint_mapping import orientation_error
+
+        target = np.asarray(position_in_base, dtype=float)
+        q = np.asarray(seed, dtype=float).copy()
+        for _ in range(max_iter):
+            k = self.kinematics(q)
+            err = np.concatenate(
+                (target - k.tcp_in_base, orientation_error(k.tcp_rot_in_base, rotation_in_base))
+            )
+            if np.linalg.norm(err[:3]) < tol_m and np.linalg.norm(err[3:]) < 1e-4:
+                if np.all(q >= self.limits.lower_rad) and np.all(q <= self.limits.upper_rad):
+                    return q
+                break
+            j = k.jacobian_in_base
+            step = j.T @ np.linalg.solve(j @ j.T + 1e-4 * np.eye(6), err)
+            n = np.linalg.norm(step)
+            if n > 0.2:
+                step *= 0.2 / n
+            q = q + step
+        raise UnreachableError(
+            f"position {np.round(target, 4).tolist()} m (base frame) is not reachable with the "
+            "held tool orientation"
+        )
+
+    def elbow_up(self, q: np.ndarray) -> bool:
+        """True when the elbow is above the shoulder-wrist line (base z)."""
+        sh = self.frame_position_in_base(q, "upper_arm_link")
+        el = self.frame_position_in_base(q, "forearm_link")
+        wr = self.frame_position_in_base(q, "wrist_1_link")
+        return bool(el[2] > sh[2] + (wr[2] - sh[2]) * 0.5 - 1e-9)

@@ -1,0 +1,173 @@
+"""The PyBullet world, headless (DIRECT): a UR10 on a pedestal, a floor and the hand body.
+
+PyBullet's world frame has the robot's ``base_link`` at ``(0, 0, pedestal_height_m)``;
+every position this class takes or returns is in UR's base frame (URDF ``base``, rotated
+pi about z from ``base_link``), like the rest of the tool.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as pb
+
+from cobotgear_cli.robot.model import JOINT_NAMES
+from cobotgear_cli.robot.urdf import share_dir, ur10_urdf
+
+_RZ_PI = np.array([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
+
+
+@dataclass(frozen=True, slots=True)
+class WorldSpec:
+    """World parameters: physics rate (Hz), pedestal height (m), joint efforts (N m)."""
+
+    physics_hz: float
+    pedestal_height_m: float
+    effort_limits_nm: tuple[float, ...]
+    free_drive_damping_nms: float = 2.0
+
+
+class World:
+    """One PyBullet DIRECT client holding the robot, pedestal, floor and hand."""
+
+    def __init__(self, spec: WorldSpec):
+        self.spec = spec
+        self.client = pb.connect(pb.DIRECT)
+        c = self.client
+        pb.setAdditionalSearchPath(str(share_dir()), physicsClientId=c)
+        pb.setTimeStep(1.0 / spec.physics_hz, physicsClientId=c)
+        pb.setGravity(0.0, 0.0, -9.81, physicsClientId=c)
+        self._origin = np.array([0.0, 0.0, spec.pedestal_height_m])
+        floor = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
+        self.floor = pb.createMultiBody(0.0, floor, physicsClientId=c)
+        h = spec.pedestal_height_m
+        ped = pb.createCollisionShape(
+            pb.GEOM_CYLINDER, radius=0.12, height=h, physicsClientId=c
+        )
+        self.pedestal = pb.createMultiBody(
+            0.0, ped, basePosition=[0.0, 0.0, h / 2.0], physicsClientId=c
+        )
+        self.robot = pb.loadURDF(
+            str(ur10_urdf()),
+            basePosition=self._origin.tolist(),
+            useFixedBase=True,
+            flags=pb.URDF_USE_INERTIA_FROM_FILE,
+            physicsClientId=c,
+        )
+        names = {
+            pb.getJointInfo(self.robot, j, physicsClientId=c)[1].decode(): j
+            for j in range(pb.getNumJoints(self.robot, physicsClientId=c))
+        }
+        links = {
+            pb.getJointInfo(self.robot, j, physicsClientId=c)[12].decode(): j
+            for j in range(pb.getNumJoints(self.robot, physicsClientId=c))
+        }
+        self.joints = [names[n] for n in JOINT_NAMES]
+        self.tool0_link = links["tool0"]
+        self._efforts = list(spec.effort_limits_nm)
+        for j in range(pb.getNumJoints(self.robot, physicsClientId=c)):
+            pb.changeDynamics(
+                self.robot, j, linearDamping=0.0, angularDamping=0.0, physicsClientId=c
+            )
+        self.hand: int | None = None
+        self.hand_radius_m = float("nan")
+        self.free_drive = False
+
+    def close(self) -> None:
+        if pb.isConnected(self.client):
+            pb.disconnect(self.client)
+
+    # -- frames ------------------------------------------------------------------------
+    def base_to_world(self, p_in_base: np.ndarray) -> np.ndarray:
+        return _RZ_PI @ np.asarray(p_in_base, dtype=float) + self._origin
+
+    def world_to_base(self, p_world: np.ndarray) -> np.ndarray:
+        return _RZ_PI.T @ (np.asarray(p_world, dtype=float) - self._origin)
+
+    # -- state -------------------------------------------------------------------------
+    def reset(self, q0: np.ndarray, hand_in_base: np.ndarray, hand_radius_m: float) -> None:
+        """Put the robot at rest at ``q0`` in velocity mode and the hand sphere in place."""
+        c = self.client
+        for j, qj in zip(self.joints, q0, strict=True):
+            pb.resetJointState(self.robot, j, float(qj), 0.0, physicsClientId=c)
+        if self.hand is None or not math.isclose(self.hand_radius_m, hand_radius_m):
+            if self.hand is not None:
+                pb.removeBody(self.hand, physicsClientId=c)
+            shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=hand_radius_m, physicsClientId=c)
+            self.hand = pb.createMultiBody(0.0, shape, physicsClientId=c)
+            self.hand_radius_m = hand_radius_m
+        self.move_hand(hand_in_base)
+        self.free_drive = False
+        self.command_velocity(np.zeros(6))
+
+    def move_hand(self, hand_in_base: np.ndarray) -> None:
+        pb.resetBasePositionAndOrientation(
+            self.hand, self.base_to_world(hand_in_base).tolist(), [0, 0, 0, 1],
+            physicsClientId=self.client,
+        )
+
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
+        states = pb.getJointStates(self.robot, self.joints, physicsClientId=self.client)
+        return (
+            np.array([s[0] for s in states]),
+            np.array([s[1] for s in states]),
+        )
+
+    # -- actuation ---------------------------------------------------------------------
+    def command_velocity(self, dq_radps: np.ndarray) -> None:
+        """speedj: a joint-velocity target held until the next command."""
+        if self.free_drive:
+            self.free_drive = False
+        pb.setJointMotorControlArray(
+            self.robot, self.joints, pb.VELOCITY_CONTROL,
+            targetVelocities=[float(v) for v in dq_radps], forces=self._efforts,
+            physicsClientId=self.client,
+        )
+
+    def enter_free_drive(self) -> None:
+        """Switch the motors off so that torque control (gravity compensation) takes over."""
+        if not self.free_drive:
+            pb.setJointMotorControlArray(
+                self.robot, self.joints, pb.VELOCITY_CONTROL,
+                targetVelocities=[0.0] * 6, forces=[0.0] * 6, physicsClientId=self.client,
+            )
+            self.free_drive = True
+
+    def apply_torques(self, tau_nm: np.ndarray) -> None:
+        """Joint torques for this physics step (free drive); clipped to the URDF efforts."""
+        tau = np.clip(tau_nm, -np.asarray(self._efforts), np.asarray(self._efforts))
+        pb.setJointMotorControlArray(
+            self.robot, self.joints, pb.TORQUE_CONTROL, forces=[float(t) for t in tau],
+            physicsClientId=self.client,
+        )
+
+    def apply_tcp_force(self, force_in_base: np.ndarray, tcp_in_base: np.ndarray) -> None:
+        """External force (N, base frame) at the TCP for this physics step: the push hook."""
+        f_world = _RZ_PI @ np.asarray(force_in_base, dtype=float)
+        pb.applyExternalForce(
+            self.robot, self.tool0_link, f_world.tolist(), self.base_to_world(tcp_in_base).tolist(),
+            pb.WORLD_FRAME, physicsClientId=self.client,
+        )
+
+    def step(self) -> None:
+        pb.stepSimulation(physicsClientId=self.client)
+
+    # -- contact queries -----------------------------------------------------------------
+    def hand_in_contact(self) -> bool:
+        return bool(pb.getContactPoints(self.robot, self.hand, physicsClientId=self.client))
+
+    def clearance_m(self, max_distance_m: float = 2.0) -> float:
+        """Closest robot-link surface to hand surface (m, negative in penetration)."""
+        pts = pb.getClosestPoints(
+            self.robot, self.hand, max_distance_m, physicsClientId=self.client
+        )
+        return min((pt[8] for pt in pts), default=math.inf)
+
+    def tcp_from_bullet(self) -> np.ndarray:
+        """tool0 origin from PyBullet's own forward kinematics (base frame), for checks."""
+        st = pb.getLinkState(
+            self.robot, self.tool0_link, computeForwardKinematics=True, physicsClientId=self.client
+        )
+        return self.world_to_base(np.array(st[4]))
