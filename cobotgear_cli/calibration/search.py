@@ -87,7 +87,8 @@ def sample_gains(rng: np.random.Generator) -> dict[str, float | str]:
         return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
 
     return {
-        "k_ca1": round(logu(1e-5, 1e-2), 7),
+        "type_hysteresis_deg": round(rng.uniform(0.0, 25.0), 1),
+        "k_ca1": round(logu(1e-5, 3e-3), 7),
         "k_ca2": round(logu(1e-3, 1.0), 7),
         "k_ca3": round(logu(1e-4, 1.0), 7),
         "k_pc2": round(logu(5.0, 40.0), 3),

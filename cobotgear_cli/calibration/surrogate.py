@@ -73,7 +73,7 @@ def run_surrogate(
             break
         state = ControlState(
             t,
-            RobotState(np.zeros(6), np.zeros(6), x, _I3, _I6, v),
+            RobotState(np.zeros(6), np.zeros(6), x, _I3, _I6, v, 1.0),
             HandEstimate(hand, t),
             goal,
             _I3,

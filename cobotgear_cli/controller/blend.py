@@ -16,9 +16,10 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
+from collections.abc import Sequence
 
 from cobotgear_cli.controller.params import ControllerParams
+from cobotgear_cli.controller.vec3 import Vec3
 
 
 def blend_weight(rho_m: float, params: ControllerParams) -> float:
@@ -33,6 +34,11 @@ def blend_weight(rho_m: float, params: ControllerParams) -> float:
     return min(max(w, 0.0), 1.0)
 
 
-def blend_velocity(v_pc: np.ndarray, v_rep: np.ndarray, weight: float) -> np.ndarray:
+def blend_velocity(v_pc: Sequence[float], v_rep: Sequence[float], weight: float) -> Vec3:
     """Eqs. (13) and (16): v = v_PC (1 - w) + v_rep w."""
-    return (1.0 - weight) * v_pc + weight * v_rep
+    a = 1.0 - weight
+    return (
+        a * v_pc[0] + weight * v_rep[0],
+        a * v_pc[1] + weight * v_rep[1],
+        a * v_pc[2] + weight * v_rep[2],
+    )

@@ -12,24 +12,24 @@ from cobotgear_cli.controller.joint_mapping import map_to_joints, orientation_er
 from cobotgear_cli.controller.modes import Mode, ModeSelector
 from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.params import ControllerParams
-from cobotgear_cli.controller.position import position_error, position_velocity, saturate
+from cobotgear_cli.controller.position import position_error, position_velocity
 from cobotgear_cli.controller.repulsive import repulsive_force, repulsive_velocity
 from cobotgear_cli.controller.state import ControlState, HandEstimate, JointLimits
+from cobotgear_cli.controller.vec3 import ZERO, Vec3, dot, finite, norm, saturate, scale, sub, v3
 
-_ZERO3 = np.zeros(3)
-_ZERO6 = np.zeros(6)
+_DOWN: Vec3 = (0.0, 0.0, -1.0)
 
 
-def usable_hand(hand: HandEstimate | None, t_s: float, timeout_s: float) -> np.ndarray | None:
+def usable_hand(hand: HandEstimate | None, t_s: float, timeout_s: float) -> Vec3 | None:
     """The hand position if the estimate is valid, finite and fresh, else None."""
     if hand is None or not hand.valid:
         return None
     p = hand.position_in_base
-    if p.shape != (3,) or not np.all(np.isfinite(p)):
+    if len(p) != 3 or not finite(p):
         return None
     if not math.isfinite(hand.stamp_s) or t_s - hand.stamp_s > timeout_s:
         return None
-    return p
+    return v3(p)
 
 
 class CobotGearController:
@@ -40,44 +40,50 @@ class CobotGearController:
     def __init__(self, params: ControllerParams, limits: JointLimits):
         self.params = params
         self.limits = limits
-        self.selector = ModeSelector(params.d_at, params.d_act, params.d_dct, params.theta_obs_deg)
-        self._last_v = np.zeros(3)
+        self.selector = ModeSelector(
+            params.d_at, params.d_act, params.d_dct, params.theta_obs_deg,
+            params.type_hysteresis_deg,
+        )
+        self._last_v: Vec3 = ZERO
 
     def reset(self) -> None:
         self.selector.reset()
-        self._last_v = np.zeros(3)
+        self._last_v = ZERO
 
     def _stop(self, mode: Mode, d_ro: float) -> ControlOutput:
-        self._last_v = np.zeros(3)
-        return ControlOutput(_ZERO6.copy(), mode, _ZERO3.copy(), d_ro, float("nan"), 0.0, 0.0, 0.0)
+        self._last_v = ZERO
+        return ControlOutput(np.zeros(6), mode, np.zeros(3), d_ro, float("nan"), 0.0, 0.0, 0.0)
 
     def step(self, state: ControlState) -> ControlOutput:
         p = self.params
         robot = state.robot
-        tcp = robot.tcp_in_base
         hand = usable_hand(state.hand, state.t_s, p.hand_timeout_s)
-        if hand is None or not np.all(np.isfinite(robot.q)) or not np.all(np.isfinite(tcp)):
+        tcp = v3(robot.tcp_in_base)
+        if hand is None or not finite(tcp) or not finite(robot.q):
             self.selector.select(None, 0.0)
             return self._stop(Mode.PROTECTIVE_STOP, float("nan"))
 
-        x_ro = hand - tcp
-        d_ro = float(np.linalg.norm(x_ro))
-        n_ro = x_ro / d_ro if d_ro > 1e-9 else np.array([0.0, 0.0, -1.0])
+        x_ro = sub(hand, tcp)
+        d_ro = norm(x_ro)
+        n_ro = scale(x_ro, 1.0 / d_ro) if d_ro > 1e-9 else _DOWN
 
         error = position_error(tcp, state.goal_in_base)
         v_pc = position_velocity(error, state.goal_velocity_in_base, p)
 
-        v_r = robot.tcp_velocity_in_base if p.velocity_source == "measured" else self._last_v
-        if not np.all(np.isfinite(v_r)):
-            v_r = _ZERO3
-        speed_r = float(np.linalg.norm(v_r))
+        if p.velocity_source == "measured":
+            v_r = v3(robot.tcp_velocity_in_base)
+            if not finite(v_r):
+                v_r = ZERO
+        else:
+            v_r = self._last_v
+        speed_r = norm(v_r)
         if speed_r > p.v_rest_mps:
             v_dir = v_r
-            cos_angle = float(v_r @ n_ro) / speed_r
+            cos_angle = dot(v_r, n_ro) / speed_r
         else:  # v_R undefined at rest: use the position controller's intent (I5)
             v_dir = v_pc
-            speed_pc = float(np.linalg.norm(v_pc))
-            cos_angle = float(v_pc @ n_ro) / speed_pc if speed_pc > p.v_rest_mps else -1.0
+            speed_pc = norm(v_pc)
+            cos_angle = dot(v_pc, n_ro) / speed_pc if speed_pc > p.v_rest_mps else -1.0
 
         mode = self.selector.select(d_ro, cos_angle)
         if mode is Mode.FREE_DRIVE:
@@ -88,11 +94,9 @@ class CobotGearController:
         if mode is Mode.POSITION:
             v = v_pc
         else:
-            dist_goal = float(np.linalg.norm(error))
-            n_rg = -error / dist_goal if dist_goal > 1e-9 else _ZERO3
-            force = repulsive_force(
-                mode is Mode.AVOID_TYPE1, n_ro, d_ro, v_dir, n_rg, tcp, p
-            )
+            dist_goal = norm(error)
+            n_rg = scale(error, -1.0 / dist_goal) if dist_goal > 1e-9 else ZERO
+            force = repulsive_force(mode is Mode.AVOID_TYPE1, n_ro, d_ro, v_dir, n_rg, tcp, p)
             degenerate = force.degenerate
             v_rep = repulsive_velocity(v_r, force.total, p)
             weight = blend_weight(d_ro, p)
@@ -100,15 +104,16 @@ class CobotGearController:
         v = saturate(v, p.v_max)
 
         omega = saturate(
-            p.k_ori * orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base),
+            scale(orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base), p.k_ori),
             p.omega_max_radps,
         )
-        twist = np.concatenate((v, omega))
         cmd = map_to_joints(
-            robot.jacobian_in_base, twist, self.limits.speed_radps, p.dls_lambda_max, p.dls_w0
+            robot.jacobian_in_base, (*v, *omega), self.limits.speed_radps,
+            p.dls_lambda_max, p.dls_w0, robot.manipulability,
         )
-        v_out = v * cmd.scale
+        v_out = scale(v, cmd.scale)
         self._last_v = v_out
         return ControlOutput(
-            cmd.dq_radps, mode, v_out, d_ro, cos_angle, weight, cmd.scale, cmd.damping, degenerate
+            cmd.dq_radps, mode, np.array(v_out), d_ro, cos_angle, weight, cmd.scale,
+            cmd.damping, degenerate,
         )

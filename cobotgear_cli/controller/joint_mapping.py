@@ -10,15 +10,18 @@ direction of qdot is kept.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 
-_EYE6 = np.eye(6)
+from cobotgear_cli.controller.vec3 import Vec3, norm
+
+_DIAG = np.diag_indices(6)
 
 
-@dataclass(frozen=True, slots=True)
-class JointCommand:
+class JointCommand(NamedTuple):
     """Joint speeds (rad/s) with the damping and the uniform scale that produced them."""
 
     dq_radps: np.ndarray
@@ -27,57 +30,73 @@ class JointCommand:
     manipulability: float
 
 
-def orientation_error(rot_in_base: np.ndarray, rot_goal_in_base: np.ndarray) -> np.ndarray:
+def orientation_error(rot_in_base: np.ndarray, rot_goal_in_base: np.ndarray) -> Vec3:
     """Rotation vector (rad, base frame) that turns ``rot_in_base`` into the goal rotation."""
-    r = rot_goal_in_base @ rot_in_base.T
-    cos_a = max(-1.0, min(1.0, 0.5 * (r[0, 0] + r[1, 1] + r[2, 2] - 1.0)))
-    axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
-    sin2 = float(np.linalg.norm(axis))  # = 2 sin(angle)
-    angle = float(np.arctan2(0.5 * sin2, cos_a))
+    r = (rot_goal_in_base @ rot_in_base.T).tolist()
+    cos_a = max(-1.0, min(1.0, 0.5 * (r[0][0] + r[1][1] + r[2][2] - 1.0)))
+    axis = (r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1])
+    sin2 = norm(axis)  # = 2 sin(angle)
+    angle = math.atan2(0.5 * sin2, cos_a)
     if sin2 < 1e-9:
         if cos_a > 0.0:
-            return np.zeros(3)
-        # 180 degrees: axis from the diagonal
-        d = np.sqrt(np.clip((np.diag(r) + 1.0) / 2.0, 0.0, None))
-        return np.pi * d
-    return axis * (angle / sin2)
+            return (0.0, 0.0, 0.0)
+        # 180 degrees: the axis from the diagonal
+        d = [math.sqrt(max((r[i][i] + 1.0) / 2.0, 0.0)) for i in range(3)]
+        return (math.pi * d[0], math.pi * d[1], math.pi * d[2])
+    k = angle / sin2
+    return (axis[0] * k, axis[1] * k, axis[2] * k)
+
+
+def damping(manipulability: float, lambda_max: float, w0: float) -> float:
+    """lambda^2 = (1 - (w/w0)^2) lambda_max^2 below w0, else 0."""
+    if manipulability < w0:
+        return (1.0 - (manipulability / w0) ** 2) * lambda_max * lambda_max
+    return 0.0
 
 
 def damped_least_squares(
-    jacobian: np.ndarray, twist: np.ndarray, lambda_max: float, w0: float
-) -> tuple[np.ndarray, float, float]:
-    """qdot = J^T (J J^T + lambda^2 I)^-1 twist with manipulability-dependent damping."""
+    jacobian: np.ndarray, twist: np.ndarray, lam2: float
+) -> np.ndarray:
+    """qdot = J^T (J J^T + lambda^2 I)^-1 twist; with lambda = 0 it is J^-1 twist."""
+    if lam2 == 0.0:
+        return np.linalg.solve(jacobian, twist)
     jjt = jacobian @ jacobian.T
-    w = float(abs(np.linalg.det(jacobian)))
-    lam2 = (1.0 - (w / w0) ** 2) * lambda_max * lambda_max if w < w0 else 0.0
-    dq = jacobian.T @ np.linalg.solve(jjt + lam2 * _EYE6, twist)
-    return dq, lam2, w
+    jjt[_DIAG] += lam2
+    return jacobian.T @ np.linalg.solve(jjt, twist)
 
 
-def uniform_speed_scale(dq_radps: np.ndarray, limits_radps: np.ndarray) -> float:
+def uniform_speed_scale(dq_radps: Sequence[float], limits_radps: Sequence[float]) -> float:
     """The largest factor s <= 1 with |s dq_i| <= limit_i for every joint."""
-    ratio = float(np.max(np.abs(dq_radps) / limits_radps))
+    ratio = max([abs(d) / lim for d, lim in zip(dq_radps, limits_radps, strict=True)])
     return 1.0 / ratio if ratio > 1.0 else 1.0
+
+
+_FAILED = float("nan")
 
 
 def map_to_joints(
     jacobian: np.ndarray,
-    twist: np.ndarray,
+    twist: Sequence[float],
     limits_radps: np.ndarray,
     lambda_max: float,
     w0: float,
+    manipulability: float,
 ) -> JointCommand:
-    """DLS mapping then uniform scaling; a non-finite result becomes a zero command."""
-    if not (np.all(np.isfinite(jacobian)) and np.all(np.isfinite(twist))):
-        return JointCommand(np.zeros(6), float("nan"), 0.0, 0.0)
+    """DLS mapping then uniform scaling; a non-finite result becomes a zero command.
+
+    ``manipulability`` is |det J|, which sets the damping.
+    """
+    w = manipulability
+    lam2 = damping(w, lambda_max, w0) if math.isfinite(w) else lambda_max * lambda_max
     try:
-        dq, lam2, w = damped_least_squares(jacobian, twist, lambda_max, w0)
-    except np.linalg.LinAlgError:
-        return JointCommand(np.zeros(6), float("nan"), 0.0, 0.0)
-    if not np.all(np.isfinite(dq)):
+        dq = damped_least_squares(jacobian, np.array(twist, dtype=float), lam2).tolist()
+    except (np.linalg.LinAlgError, ValueError):
+        return JointCommand(np.zeros(6), _FAILED, 0.0, 0.0)
+    # A non-finite J or twist shows up here as a non-finite dq: command zero.
+    if not all(map(math.isfinite, dq)):
         return JointCommand(np.zeros(6), lam2, 0.0, w)
-    s = uniform_speed_scale(dq, limits_radps)
-    out = dq * s
-    # Rounding can leave |out_i| a hair above its limit; clip as the last word.
-    np.clip(out, -limits_radps, limits_radps, out=out)
-    return JointCommand(out, lam2, s, w)
+    lim = limits_radps.tolist()
+    s = uniform_speed_scale(dq, lim)
+    # Rounding can leave |s dq_i| a hair above its limit: clip as the last word.
+    out = [min(max(d * s, -li), li) for d, li in zip(dq, lim, strict=True)]
+    return JointCommand(np.array(out), lam2, s, w)

@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from cobotgear_cli.controller.modes import Mode
 
 
-@dataclass(frozen=True, slots=True)
-class ControlOutput:
+class ControlOutput(NamedTuple):
     """A joint-speed command and the quantities that explain it.
 
     ``dq_radps`` is always finite and within the joint speed limits. In FREE_DRIVE it is

@@ -31,6 +31,9 @@ class ControllerParams(BaseModel):
     d_act: float = Field(0.05, gt=0.0, le=2.0, description="free-drive activation d_ACT, m")
     d_dct: float = Field(0.2, gt=0.0, le=2.0, description="free-drive deactivation d_DCT, m")
     theta_obs_deg: float = Field(45.0, gt=0.0, lt=180.0, description="obstacle angle, deg")
+    type_hysteresis_deg: float = Field(
+        0.0, ge=0.0, lt=90.0, description="hysteresis of the type-1/type-2 test, deg (paper: 0)"
+    )
     tau_per_m: float = Field(
         20.0, gt=0.0, le=1000.0, description="blend attenuation tau, 1/m (paper: 20 'cm^-1')"
     )
@@ -74,6 +77,8 @@ class ControllerParams(BaseModel):
             raise ValueError(
                 f"d_dct ({self.d_dct} m) must be greater than d_act ({self.d_act} m)"
             )
+        if self.type_hysteresis_deg >= min(self.theta_obs_deg, 180.0 - self.theta_obs_deg):
+            raise ValueError("type_hysteresis_deg must be below theta_obs_deg and 180 - theta")
         if self.d_at <= self.d_act:
             raise ValueError(f"d_at ({self.d_at} m) must be greater than d_act ({self.d_act} m)")
         return self

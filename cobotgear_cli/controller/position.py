@@ -2,42 +2,46 @@
 
 from __future__ import annotations
 
-import numpy as np
+import math
+from collections.abc import Sequence
 
 from cobotgear_cli.controller.params import ControllerParams
+from cobotgear_cli.controller.vec3 import Vec3, norm, saturate, scale, sub, v3
 
 
-def position_error(tcp_in_base: np.ndarray, goal_in_base: np.ndarray) -> np.ndarray:
+def position_error(tcp_in_base: Sequence[float], goal_in_base: Sequence[float]) -> Vec3:
     """Eq. (1): e = x_R - x_G, in metres."""
-    return tcp_in_base - goal_in_base
+    return sub(v3(tcp_in_base), v3(goal_in_base))
 
 
 def position_velocity(
-    error_m: np.ndarray, goal_velocity_in_base: np.ndarray, params: ControllerParams
-) -> np.ndarray:
+    error_m: Sequence[float], goal_velocity_in_base: Sequence[float], params: ControllerParams
+) -> Vec3:
     """Eq. (2), sign corrected: v_PC = xdot_G - k_PC1 tanh(k_PC2 e), then |v_PC| <= v_max.
 
     As printed, with e = x_R - x_G, eq. (2) adds +k_PC1 tanh(k_PC2 e) and drives the TCP
     away from the goal; the minus sign makes it converge (docs/interpretation.md, I1).
     ``tanh_form = "elementwise"`` applies tanh per axis as printed; ``"norm"`` applies it to
-    |e| and keeps the direction of e, so that paths are straight lines.
+    |e| and keeps the direction of e, so that paths are straight lines. Eq. (3) is the
+    joint-space mapping (joint_mapping.py).
     """
+    e = v3(error_m)
+    g = v3(goal_velocity_in_base)
+    k1, k2 = params.k_pc1, params.k_pc2
     if params.tanh_form == "elementwise":
-        v = goal_velocity_in_base - params.k_pc1 * np.tanh(params.k_pc2 * error_m)
+        v = (
+            g[0] - k1 * math.tanh(k2 * e[0]),
+            g[1] - k1 * math.tanh(k2 * e[1]),
+            g[2] - k1 * math.tanh(k2 * e[2]),
+        )
     else:
-        dist = float(np.linalg.norm(error_m))
+        dist = norm(e)
         if dist < 1e-12:
-            v = goal_velocity_in_base.copy()
+            v = g
         else:
-            v = goal_velocity_in_base - params.k_pc1 * np.tanh(params.k_pc2 * dist) * (
-                error_m / dist
-            )
+            s = -k1 * math.tanh(k2 * dist) / dist
+            v = (g[0] + s * e[0], g[1] + s * e[1], g[2] + s * e[2])
     return saturate(v, params.v_max)
 
 
-def saturate(v: np.ndarray, v_max: float) -> np.ndarray:
-    """Scale ``v`` down to norm ``v_max`` when it is longer (direction kept)."""
-    speed = float(np.linalg.norm(v))
-    if speed > v_max:
-        return v * (v_max / speed)
-    return v
+__all__ = ["position_error", "position_velocity", "saturate", "scale"]

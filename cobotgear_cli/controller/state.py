@@ -29,7 +29,8 @@ class RobotState:
     """Robot configuration with its kinematics already computed.
 
     ``jacobian_in_base`` is the 6x6 TCP Jacobian, linear rows first, expressed in the base
-    frame at the TCP origin (pinocchio's LOCAL_WORLD_ALIGNED, rotated into ``base``).
+    frame at the TCP origin (pinocchio's LOCAL_WORLD_ALIGNED, rotated into ``base``);
+    ``manipulability`` is |det J| (the robot model knows a closed form).
     """
 
     q: np.ndarray
@@ -38,6 +39,7 @@ class RobotState:
     tcp_rot_in_base: np.ndarray
     jacobian_in_base: np.ndarray
     tcp_velocity_in_base: np.ndarray
+    manipulability: float
 
 
 @dataclass(frozen=True, slots=True)

@@ -35,11 +35,27 @@ JOINT_NAMES = (
 
 @dataclass(frozen=True, slots=True)
 class Kinematics:
-    """TCP pose and Jacobian at one configuration, in the base frame."""
+    """TCP pose, Jacobian and manipulability at one configuration, in the base frame."""
 
     tcp_in_base: np.ndarray
     tcp_rot_in_base: np.ndarray
     jacobian_in_base: np.ndarray
+    manipulability: float
+
+
+def ur_manipulability(q: np.ndarray, a2: float, a3: float, d5: float) -> float:
+    """|det J| of a UR arm in closed form: |a2 a3 s3 s5 (a2 c2 + a3 c23 + d5 s234)|.
+
+    The 6x6 geometric Jacobian's determinant does not depend on the reference point or
+    the frame it is expressed in, so this holds for any TCP offset. It vanishes at the
+    three UR singularities: elbow (s3 = 0), wrist (s5 = 0) and shoulder (the wrist centre
+    over the base axis).
+    """
+    q2, q3, q4, q5 = float(q[1]), float(q[2]), float(q[3]), float(q[4])
+    return abs(
+        a2 * a3 * math.sin(q3) * math.sin(q5)
+        * (a2 * math.cos(q2) + a3 * math.cos(q2 + q3) + d5 * math.sin(q2 + q3 + q4))
+    )
 
 
 class UR10Model:
@@ -56,6 +72,11 @@ class UR10Model:
         )
         self.data = self.model.createData()
         self.tool_offset_in_flange = np.asarray(tool_offset_in_flange, dtype=float)
+        # link lengths of the URDF (upper arm, forearm, wrist 2) for the closed-form |det J|
+        placement = {self.model.names[i]: self.model.jointPlacements[i] for i in range(1, 7)}
+        self._a2 = -float(placement["elbow_joint"].translation[2])
+        self._a3 = -float(placement["wrist_1_joint"].translation[2])
+        self._d5 = float(placement["wrist_3_joint"].translation[2])
         pin.framesForwardKinematics(self.model, self.data, np.zeros(6))
         base = self.data.oMf[self.model.getFrameId("base")]
         self._r_wb = base.rotation.copy()  # base frame axes in the pinocchio world
@@ -92,6 +113,7 @@ class UR10Model:
             self._r_bw @ (pose.translation - self._t_wb),
             self._r_bw @ pose.rotation,
             self._big_r @ jac,
+            ur_manipulability(q, self._a2, self._a3, self._d5),
         )
 
     def frame_position_in_base(self, q: np.ndarray, frame: str) -> np.ndarray:

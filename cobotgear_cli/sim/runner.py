@@ -144,7 +144,7 @@ def simulate(
                 reached = True
             state = ControlState(
                 t, RobotState(q, dq, kin.tcp_in_base, kin.tcp_rot_in_base, kin.jacobian_in_base,
-                              v_tcp), est, goal, rot_goal, goal_vel,
+                              v_tcp, kin.manipulability), est, goal, rot_goal, goal_vel,
             )
             out = controller.step(state)
             mode = out.mode

@@ -1,0 +1,45 @@
+# CobotGear: `make help` lists the targets. Every target installs into .venv when needed.
+.DEFAULT_GOAL := help
+SHELL := /bin/bash
+
+PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v python3)
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed-stamp
+
+.PHONY: help install test lint format reproduce-figures bench calibrate clean
+
+help: ## list the targets
+	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | \
+		awk 'BEGIN {FS = ":.*## "}; {printf "  make %-18s %s\n", $$1, $$2}'
+
+$(STAMP): pyproject.toml
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --upgrade pip
+	$(BIN)/python -m pip install -e ".[dev]"
+	@touch $(STAMP)
+
+install: $(STAMP) ## create .venv and install the package with dev extras
+
+lint: $(STAMP) ## ruff lint and format check
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+format: $(STAMP) ## ruff format and autofix
+	$(BIN)/ruff format .
+	$(BIN)/ruff check --fix .
+
+test: lint ## ruff, then the pytest suite
+	$(BIN)/pytest
+
+reproduce-figures: $(STAMP) ## run every experiment and write results/ (figures, CSVs, results/README.md)
+	$(BIN)/cobotgear reproduce --out results
+
+bench: $(STAMP) ## controller and loop cost ratios, sweep wall time
+	$(BIN)/cobotgear bench
+
+calibrate: $(STAMP) ## re-run the gain search (slow; see docs/calibration.md)
+	$(BIN)/cobotgear calibrate
+
+clean: ## remove caches (keeps .venv and results/)
+	rm -rf .pytest_cache .ruff_cache .hypothesis build *.egg-info

@@ -1,0 +1,165 @@
+"""``cobotgear bench``: costs as ratios against floors measured in the same run.
+
+- controller: one full controller tick (kinematics, mode selection, forces, DLS mapping)
+  against the bare numerical floor (pinocchio FK, frame Jacobian, one 6x6 damped solve);
+- loop: the simulation loop per physics step against a bare PyBullet step of the same
+  robot and scene;
+- sweeps: wall time of both paper sweeps.
+"""
+
+from __future__ import annotations
+
+import statistics
+import tempfile
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+CONTROLLER_RATIO_BUDGET = 3.0
+LOOP_RATIO_BUDGET = 1.5
+SWEEPS_BUDGET_S = 15.0
+
+
+@dataclass(frozen=True, slots=True)
+class BenchResult:
+    controller_step_us: float
+    controller_floor_us: float
+    controller_ratio: float
+    loop_step_us: float
+    bare_step_us: float
+    loop_ratio: float
+    sweeps_wall_s: float
+
+    def as_dict(self) -> dict[str, float]:
+        return {k: round(v, 3) for k, v in asdict(self).items()}
+
+    def report(self) -> str:
+        def line(name: str, value: float, budget: float, unit: str = "x") -> str:
+            ok = "ok" if value <= budget else "OVER BUDGET"
+            return f"{name:<18} {value:8.2f}{unit}  (budget {budget:g}{unit}) {ok}"
+
+        return "\n".join(
+            [
+                f"controller step    {self.controller_step_us:8.1f} us median",
+                f"controller floor   {self.controller_floor_us:8.1f} us median"
+                " (pinocchio FK + frame Jacobian + 6x6 damped solve)",
+                line("controller ratio", self.controller_ratio, CONTROLLER_RATIO_BUDGET),
+                f"loop per step      {self.loop_step_us:8.1f} us",
+                f"bare physics step  {self.bare_step_us:8.1f} us (same robot and scene)",
+                line("loop ratio", self.loop_ratio, LOOP_RATIO_BUDGET),
+                line("both sweeps", self.sweeps_wall_s, SWEEPS_BUDGET_S, " s"),
+            ]
+        )
+
+
+def _median_us(fn, repeats: int) -> float:
+    samples = []
+    for _ in range(repeats):
+        t0 = time.perf_counter_ns()
+        fn()
+        samples.append(time.perf_counter_ns() - t0)
+    return statistics.median(samples) / 1000.0
+
+
+def bench_controller(repeats: int) -> tuple[float, float]:
+    from cobotgear_cli.config import load_config
+    from cobotgear_cli.controller import CobotGearController, ControlState, HandEstimate, RobotState
+    from cobotgear_cli.sim.runner import robot_model, start_configuration
+
+    cfg = load_config("point-to-point")
+    model = robot_model(tuple(cfg.robot.tool_offset))
+    q0, rot = start_configuration(model, cfg)
+    ctrl = CobotGearController(cfg.controller, model.limits)
+    goal = np.array(cfg.task.goal)
+    kin0 = model.kinematics(q0)
+    hand = HandEstimate(kin0.tcp_in_base + np.array([0.8 * cfg.controller.d_at, 0.0, 0.0]), 0.0)
+    dq = np.linalg.lstsq(kin0.jacobian_in_base, np.r_[0.15, 0.0, 0.0, 0, 0, 0], rcond=None)[0]
+    zero = np.zeros(3)
+
+    k = model.kinematics(q0)
+    state = ControlState(
+        0.0,
+        RobotState(q0, dq, k.tcp_in_base, k.tcp_rot_in_base, k.jacobian_in_base,
+                   k.jacobian_in_base[:3] @ dq, k.manipulability),
+        hand, goal, rot, zero,
+    )
+    if ctrl.step(state).mode.value != "avoid_type1":  # time the most expensive branch
+        raise AssertionError("bench state is not a type-1 avoidance state")
+
+    def step() -> None:
+        ctrl.step(state)
+
+    m, d, fid = model.model, model.data, model.tcp_frame
+    eye = np.eye(6)
+    twist = np.ones(6)
+
+    def floor() -> None:
+        pin.forwardKinematics(m, d, q0)
+        pin.updateFramePlacement(m, d, fid)
+        j = pin.computeFrameJacobian(m, d, q0, fid, pin.LOCAL_WORLD_ALIGNED)
+        np.linalg.solve(j @ j.T + 1e-4 * eye, twist)
+
+    for _ in range(200):
+        step()
+        floor()
+    # interleave to share machine noise
+    s, f = [], []
+    for _ in range(5):
+        s.append(_median_us(step, repeats // 5))
+        f.append(_median_us(floor, repeats // 5))
+    return statistics.median(s), statistics.median(f)
+
+
+def bench_loop() -> tuple[float, float]:
+    from cobotgear_cli.config import load_config
+    from cobotgear_cli.sim.runner import RunSpec, _world, simulate
+
+    cfg = load_config("point-to-point")
+    spec = RunSpec("bench", "point-to-point", cfg.human.scenarios()[0], cfg, 0)
+    simulate(spec)  # warm caches
+    loops, bares = [], []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        out = simulate(spec)
+        wall = time.perf_counter() - t0
+        steps = max(1, round(out.duration_s * cfg.sim.physics_hz))
+        loops.append(wall / steps * 1e6)
+        world = _world(cfg.sim.physics_hz, cfg.robot.pedestal_height_m, cfg.sim.free_drive_damping_nms)
+        q0 = out.trace[[f"q{i}" for i in range(1, 7)]].iloc[0].to_numpy()
+        world.reset(q0, np.array(spec.scenario.position), cfg.human.radius_m)
+        world.command_velocity(np.array([0.2, 0.0, 0.0, 0.0, 0.0, 0.0]))
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            world.step()
+        bares.append((time.perf_counter() - t0) / steps * 1e6)
+    return statistics.median(loops), statistics.median(bares)
+
+
+def bench_sweeps() -> float:
+    from cobotgear_cli.config import load_config
+    from cobotgear_cli.experiment import execute, plan
+
+    cfg = load_config("point-to-point")
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        for sweep in ("theta_obs", "d_at"):
+            execute(plan(cfg, Path(tmp) / sweep, sweep=sweep), workers=2)
+    return time.perf_counter() - t0
+
+
+def run_bench(repeats: int = 2000) -> BenchResult:
+    step_us, floor_us = bench_controller(repeats)
+    loop_us, bare_us = bench_loop()
+    sweeps_s = bench_sweeps()
+    return BenchResult(
+        controller_step_us=step_us,
+        controller_floor_us=floor_us,
+        controller_ratio=step_us / floor_us,
+        loop_step_us=loop_us,
+        bare_step_us=bare_us,
+        loop_ratio=loop_us / bare_us,
+        sweeps_wall_s=sweeps_s,
+    )

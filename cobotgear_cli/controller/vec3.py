@@ -1,0 +1,65 @@
+"""Tiny 3-vector algebra on tuples of floats.
+
+NumPy's per-call overhead dominates on 3-element arrays (np.cross costs tens of
+microseconds); the controller's per-tick budget is a few times a pinocchio Jacobian, so
+its 3-D terms use plain floats.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+Vec3 = tuple[float, float, float]
+ZERO: Vec3 = (0.0, 0.0, 0.0)
+
+
+def v3(x: Sequence[float]) -> Vec3:
+    """As a tuple of three floats (tuples pass through untouched)."""
+    if type(x) is tuple:
+        return x  # type: ignore[return-value]
+    if hasattr(x, "tolist"):
+        a, b, c = x.tolist()  # type: ignore[attr-defined]
+        return (float(a), float(b), float(c))
+    return (float(x[0]), float(x[1]), float(x[2]))
+
+
+def add(a: Vec3, b: Vec3) -> Vec3:
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+def sub(a: Vec3, b: Vec3) -> Vec3:
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def scale(a: Vec3, s: float) -> Vec3:
+    return (a[0] * s, a[1] * s, a[2] * s)
+
+
+def dot(a: Vec3, b: Vec3) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a: Vec3, b: Vec3) -> Vec3:
+    return (
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    )
+
+
+def norm(a: Vec3) -> float:
+    return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+
+
+def finite(a: Sequence[float]) -> bool:
+    """True when every component is finite (any length)."""
+    if hasattr(a, "tolist"):
+        a = a.tolist()  # type: ignore[attr-defined]
+    return all(map(math.isfinite, a))
+
+
+def saturate(v: Vec3, limit: float) -> Vec3:
+    """``v`` scaled down to norm ``limit`` when longer (direction kept)."""
+    n = norm(v)
+    return scale(v, limit / n) if n > limit else v

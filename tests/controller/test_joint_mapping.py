@@ -1,0 +1,71 @@
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from cobotgear_cli.controller.joint_mapping import (
+    damping,
+    map_to_joints,
+    orientation_error,
+    uniform_speed_scale,
+)
+
+LIM = np.array([2.0944, 2.0944, 3.1416, 3.1416, 3.1416, 3.1416])
+
+
+def test_undamped_is_exact_inverse():
+    rng = np.random.default_rng(1)
+    j = rng.normal(size=(6, 6)) + 3 * np.eye(6)
+    tw = np.array([0.01, 0.02, -0.01, 0.0, 0.01, 0.0])
+    cmd = map_to_joints(j, tw, LIM, 0.05, 1e-6, abs(np.linalg.det(j)))
+    assert cmd.scale == 1.0 and cmd.damping == 0.0
+    assert np.allclose(j @ cmd.dq_radps, tw)
+
+
+def test_damping_law():
+    assert damping(0.02, 0.05, 0.01) == 0.0
+    assert np.isclose(damping(0.005, 0.05, 0.01), (1 - 0.25) * 0.0025)
+    assert np.isclose(damping(0.0, 0.05, 0.01), 0.0025)
+
+
+def test_uniform_scaling_keeps_direction_and_limits():
+    j = np.eye(6) * 0.1  # tiny Jacobian: huge joint speeds
+    tw = np.array([0.2, -0.1, 0.05, 0.0, 0.0, 0.1])
+    cmd = map_to_joints(j, tw, LIM, 0.05, 1e-9, 1e-6)
+    raw = tw / 0.1
+    assert np.all(np.abs(cmd.dq_radps) <= LIM + 1e-12)
+    assert np.isclose(cmd.scale, uniform_speed_scale(raw, LIM))
+    assert np.allclose(cmd.dq_radps / np.linalg.norm(cmd.dq_radps), raw / np.linalg.norm(raw))
+
+
+def test_singular_jacobian_is_damped_and_finite():
+    j = np.eye(6)
+    j[5, 5] = 0.0  # singular
+    cmd = map_to_joints(j, np.ones(6), LIM, 0.05, 0.01, 0.0)
+    assert np.all(np.isfinite(cmd.dq_radps)) and cmd.damping > 0.0
+
+
+def test_non_finite_input_gives_zero_command():
+    j = np.eye(6)
+    for tw in (np.array([np.nan, 0, 0, 0, 0, 0]), np.array([np.inf, 0, 0, 0, 0, 0])):
+        assert np.all(map_to_joints(j, tw, LIM, 0.05, 0.01, 1.0).dq_radps == 0.0)
+    j2 = j.copy()
+    j2[0, 0] = np.nan
+    assert np.all(map_to_joints(j2, np.ones(6), LIM, 0.05, 0.01, 1.0).dq_radps == 0.0)
+    assert np.all(map_to_joints(j, np.ones(6), LIM, 0.05, 0.01, np.nan).dq_radps >= -LIM)
+
+
+@given(st.lists(st.floats(-1e6, 1e6), min_size=36, max_size=36),
+       st.lists(st.floats(-10, 10), min_size=6, max_size=6), st.floats(0, 1))
+def test_any_finite_input_within_limits(jvals, tw, w):
+    cmd = map_to_joints(np.array(jvals).reshape(6, 6), np.array(tw), LIM, 0.05, 0.01, w)
+    assert np.all(np.isfinite(cmd.dq_radps))
+    assert np.all(np.abs(cmd.dq_radps) <= LIM)
+
+
+def test_orientation_error_hand_computed():
+    a = 0.3
+    rz = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+    assert np.allclose(orientation_error(np.eye(3), rz), (0, 0, a))
+    assert np.allclose(orientation_error(rz, rz), (0, 0, 0))
+    rx = np.diag([1.0, -1.0, -1.0])  # 180 degrees about x
+    assert np.allclose(np.abs(orientation_error(np.eye(3), rx)), (np.pi, 0, 0))
