@@ -114,12 +114,15 @@ def bench_controller(repeats: int) -> tuple[float, float]:
 
 
 def bench_loop() -> tuple[float, float]:
+    """Per physics step: the full loop of a paper run, and a bare replay of the same joint
+    commands (same robot, scene and motion) with nothing but the motor calls and steps."""
     from cobotgear_cli.config import load_config
     from cobotgear_cli.sim.runner import RunSpec, _world, simulate
 
     cfg = load_config("point-to-point")
     spec = RunSpec("bench", "point-to-point", cfg.human.scenarios()[0], cfg, 0)
     simulate(spec)  # warm caches
+    n_tick = cfg.sim.steps_per_tick
     loops, bares = [], []
     for _ in range(3):
         t0 = time.perf_counter()
@@ -127,12 +130,15 @@ def bench_loop() -> tuple[float, float]:
         wall = time.perf_counter() - t0
         steps = max(1, round(out.duration_s * cfg.sim.physics_hz))
         loops.append(wall / steps * 1e6)
-        world = _world(cfg.sim.physics_hz, cfg.robot.pedestal_height_m, cfg.sim.free_drive_damping_nms)
+        world = _world(cfg.sim.physics_hz, cfg.robot.pedestal_height_m,
+                       cfg.sim.free_drive_damping_nms)
         q0 = out.trace[[f"q{i}" for i in range(1, 7)]].iloc[0].to_numpy()
         world.reset(q0, np.array(spec.scenario.position), cfg.human.radius_m)
-        world.command_velocity(np.array([0.2, 0.0, 0.0, 0.0, 0.0, 0.0]))
+        commands = out.tick_commands
         t0 = time.perf_counter()
-        for _ in range(steps):
+        for k in range(steps):
+            if k % n_tick == 0 and k // n_tick < len(commands):
+                world.command_velocity(commands[k // n_tick])
             world.step()
         bares.append((time.perf_counter() - t0) / steps * 1e6)
     return statistics.median(loops), statistics.median(bares)

@@ -156,6 +156,39 @@ def config_show(
 
 
 @app.command()
+def reproduce(
+    out: Annotated[Path, typer.Option("--out", help="results directory")] = Path("results"),
+    workers: WorkersOpt = _default_workers(),
+) -> None:
+    """Run every experiment, draw every figure, and write the claims table (results/README.md)."""
+    from cobotgear_cli.reproduce import run_reproduce
+
+    state: dict[str, object] = {}
+
+    def progress(label: str, done: int, total: int) -> None:
+        if state.get("label") != label:
+            if state.get("bar") is not None:
+                state["bar"].__exit__(None, None, None)  # type: ignore[union-attr]
+            bar = typer.progressbar(length=total, label=f"{label:<17}", file=sys.stderr)
+            bar.__enter__()
+            state.update(label=label, bar=bar)
+        state["bar"].update(1)  # type: ignore[union-attr]
+
+    try:
+        res = run_reproduce(out, workers, progress)
+    except CobotGearError as exc:
+        _fail(exc)
+    if state.get("bar") is not None:
+        state["bar"].__exit__(None, None, None)  # type: ignore[union-attr]
+    held = sum(c.holds for c in res.claims)
+    typer.echo(f"claims: {held}/{len(res.claims)} hold (see {out}/README.md, {out}/claims.csv)")
+    for c in res.claims:
+        if not c.holds:
+            typer.echo(f"  does not hold: {c.claim} {c.scenario}: {c.measured}")
+    typer.echo(f"reproduce-figures: {res.wall_s:.1f} s wall time, results in {out}/")
+
+
+@app.command()
 def bench(
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
     repeats: Annotated[int, typer.Option("--repeats", min=100, help="timed samples")] = 2000,

@@ -87,17 +87,29 @@ def sample_gains(rng: np.random.Generator) -> dict[str, float | str]:
         return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
 
     return {
-        "type_hysteresis_deg": round(rng.uniform(0.0, 25.0), 1),
-        "k_ca1": round(logu(1e-5, 3e-3), 7),
-        "k_ca2": round(logu(1e-3, 1.0), 7),
-        "k_ca3": round(logu(1e-4, 1.0), 7),
+        "type_hysteresis_deg": round(rng.uniform(0.0, 10.0), 1),
+        "k_ca1": round(logu(2e-5, 3e-3), 7),
+        "k_ca2": round(logu(1e-3, 0.2), 7),
+        "k_ca3": round(logu(1e-4, 0.2), 7),
         "k_pc2": round(logu(5.0, 40.0), 3),
         "blend_length_m": round(rng.uniform(0.1, 0.4), 3),
         "blend": str(rng.choice(["exp_length", "exp_rate", "exp_rate_shifted"])),
         "tau_per_m": round(rng.uniform(5.0, 40.0), 2),
         "tanh_form": str(rng.choice(["elementwise", "norm"])),
-        "velocity_source": str(rng.choice(["measured", "commanded"])),
     }
+
+
+def perturb(gains: dict[str, float | str], rng: np.random.Generator) -> dict[str, float | str]:
+    """A log-normal (about 30 %) perturbation of the numeric gains of a candidate."""
+    out: dict[str, float | str] = {}
+    for k, v in gains.items():
+        if isinstance(v, str):
+            out[k] = v
+        elif k == "type_hysteresis_deg":
+            out[k] = round(float(np.clip(v + rng.normal(0.0, 1.5), 0.0, 10.0)), 1)
+        else:
+            out[k] = float(f"{v * math.exp(rng.normal(0.0, 0.3)):.4g}")
+    return out
 
 
 def _job(args: tuple) -> Candidate:
@@ -116,8 +128,15 @@ def random_search(
     workers: int = 2,
     period_s: float = 0.1,
 ) -> list[Candidate]:
+    """Random search (n candidates), then n // 2 perturbations of the 5 best."""
     rng = np.random.default_rng(seed)
     jobs = [(base, sample_gains(rng), placements, start, goal, period_s) for _ in range(n)]
     with ProcessPoolExecutor(workers) as ex:
-        cands = list(ex.map(_job, jobs, chunksize=4))
+        cands = sorted(ex.map(_job, jobs, chunksize=4), key=lambda c: (c.failures, c.score))
+        best = cands[:5]
+        jobs = [
+            (base, perturb(best[i % len(best)].gains, rng), placements, start, goal, period_s)
+            for i in range(n // 2)
+        ]
+        cands += list(ex.map(_job, jobs, chunksize=4))
     return sorted(cands, key=lambda c: (c.failures, c.score))

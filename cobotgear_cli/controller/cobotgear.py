@@ -77,13 +77,18 @@ class CobotGearController:
         else:
             v_r = self._last_v
         speed_r = norm(v_r)
-        if speed_r > p.v_rest_mps:
-            v_dir = v_r
-            cos_angle = dot(v_r, n_ro) / speed_r
-        else:  # v_R undefined at rest: use the position controller's intent (I5)
-            v_dir = v_pc
-            speed_pc = norm(v_pc)
-            cos_angle = dot(v_pc, n_ro) / speed_pc if speed_pc > p.v_rest_mps else -1.0
+        v_dir = v_r if speed_r > p.v_rest_mps else v_pc  # v_R undefined at rest (I5)
+        if p.angle_velocity == "nominal":
+            v_cls = v_pc
+        elif p.angle_velocity == "commanded":
+            v_cls = self._last_v
+        else:
+            v_cls = v3(robot.tcp_velocity_in_base)
+        speed_cls = norm(v_cls)
+        if speed_cls <= p.v_rest_mps:
+            v_cls = v_pc
+            speed_cls = norm(v_pc)
+        cos_angle = dot(v_cls, n_ro) / speed_cls if speed_cls > p.v_rest_mps else -1.0
 
         mode = self.selector.select(d_ro, cos_angle)
         if mode is Mode.FREE_DRIVE:

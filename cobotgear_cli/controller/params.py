@@ -15,6 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 BlendForm = Literal["exp_rate", "exp_rate_shifted", "exp_length"]
 TanhForm = Literal["elementwise", "norm"]
 VelocitySource = Literal["measured", "commanded"]
+AngleVelocity = Literal["measured", "commanded", "nominal"]
 
 
 class ControllerParams(BaseModel):
@@ -56,6 +57,11 @@ class ControllerParams(BaseModel):
     )
     velocity_source: VelocitySource = Field(
         "measured", description="v_R: measured TCP velocity, or the last command"
+    )
+    angle_velocity: AngleVelocity = Field(
+        "nominal",
+        description="velocity whose angle to n_RO classifies the obstacle: measured v_R, the "
+        "last command, or the position controller's nominal v_PC",
     )
     k_ori: float = Field(2.0, ge=0.0, le=50.0, description="orientation-hold gain, 1/s")
     omega_max_radps: float = Field(0.5, gt=0.0, le=10.0, description="tool angular speed cap")

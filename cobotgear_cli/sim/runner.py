@@ -59,6 +59,7 @@ class RunOutcome:
     spec: RunSpec
     trace: pd.DataFrame
     tick_modes: tuple[str, ...]
+    tick_commands: tuple[tuple[float, ...], ...]
     contact_steps: int
     reached_goal: bool
     duration_s: float
@@ -117,6 +118,7 @@ def simulate(
     damping = sim.free_drive_damping_nms
     rows: list[list[object]] = []
     tick_modes: list[str] = []
+    tick_commands: list[tuple[float, ...]] = []
     contact_steps = 0
     mode = Mode.POSITION
     out_v = np.zeros(3)
@@ -151,6 +153,7 @@ def simulate(
             out_v = out.v_cmd_in_base
             weight = out.blend_weight
             tick_modes.append(mode.value)
+            tick_commands.append(tuple(out.dq_radps.tolist()))
             if out.torque_mode:
                 world.enter_free_drive()
             else:
@@ -180,6 +183,7 @@ def simulate(
         spec=spec,
         trace=trace,
         tick_modes=tuple(tick_modes),
+        tick_commands=tuple(tick_commands),
         contact_steps=contact_steps,
         reached_goal=final_err < cfg.task.goal_tolerance_m,
         duration_s=round(t, 9),

@@ -72,6 +72,7 @@ class World:
                 self.robot, j, linearDamping=0.0, angularDamping=0.0, physicsClientId=c
             )
         self.hand: int | None = None
+        self._hand_at: tuple[float, ...] | None = None
         self.hand_radius_m = float("nan")
         self.free_drive = False
 
@@ -98,11 +99,17 @@ class World:
             shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=hand_radius_m, physicsClientId=c)
             self.hand = pb.createMultiBody(0.0, shape, physicsClientId=c)
             self.hand_radius_m = hand_radius_m
+        self._hand_at = None
         self.move_hand(hand_in_base)
         self.free_drive = False
         self.command_velocity(np.zeros(6))
 
     def move_hand(self, hand_in_base: np.ndarray) -> None:
+        """Place the hand sphere; a no-op when it has not moved (keeps contact caches)."""
+        p = tuple(float(x) for x in hand_in_base)
+        if p == self._hand_at:
+            return
+        self._hand_at = p
         pb.resetBasePositionAndOrientation(
             self.hand, self.base_to_world(hand_in_base).tolist(), [0, 0, 0, 1],
             physicsClientId=self.client,

@@ -1,0 +1,161 @@
+"""``cobotgear reproduce`` (``make reproduce-figures``): every experiment, figures, claims.
+
+Writes under OUT (default ``results/``):
+
+- ``sweep-theta_obs/`` and ``sweep-d_at/``: experiments 1 and 2 on the paper's two hand
+  placements (summary, traces, Figs. 5 and 6 equivalents);
+- ``family/theta_obs`` and ``family/d_at``: the same sweeps on hand placements within 3 cm
+  of the start-goal segment, so that the claims are not checked on one point only;
+- ``claims.csv`` and ``README.md``: the table of the paper's claims as measured.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from cobotgear_cli.calibration.placements import placement_family
+from cobotgear_cli.claims import ClaimResult, check_all
+from cobotgear_cli.config import ExperimentConfig, load_config
+from cobotgear_cli.experiment import execute, plan
+from cobotgear_cli.figures import draw_xy_paths
+from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, git_commit
+
+PAPER_TYPE1 = {"in_path"}
+CLAIM_TEXT = {
+    "C1": "bigger theta_OBS, larger security distance",
+    "C2": "small d_AT (0.1 m) does not permit a proper evasion",
+    "C3": "big d_AT (0.3 m) costs delay and displacement",
+    "C4": "goal within 1 cm, no hand contact, <= 6 mode switches",
+}
+README_START = "<!-- claims:start (written by `cobotgear reproduce`) -->"
+README_END = "<!-- claims:end -->"
+
+
+@dataclass(frozen=True, slots=True)
+class ReproduceResult:
+    claims: tuple[ClaimResult, ...]
+    wall_s: float
+    out_dir: Path
+
+    @property
+    def all_hold(self) -> bool:
+        return all(c.holds for c in self.claims)
+
+
+def family_config(cfg: ExperimentConfig) -> ExperimentConfig:
+    fam = placement_family(cfg.task.start, cfg.task.goal, xs=(-0.1, 0.0, 0.1), directions=4)
+    data = cfg.model_dump(mode="json", exclude_none=True)
+    data["human"]["placements"] = [{"name": p.name, "position": list(p.position)} for p in fam]
+    return ExperimentConfig.model_validate(data)
+
+
+def claims_table(claims: list[ClaimResult]) -> pd.DataFrame:
+    return pd.DataFrame(
+        [{"claim": c.claim, "statement": CLAIM_TEXT[c.claim], "placement": c.scenario,
+          "holds": c.holds, "measured": c.measured, "margin": round(c.margin, 6)}
+         for c in claims]
+    )
+
+
+def claims_markdown(claims: list[ClaimResult]) -> str:
+    paper = [c for c in claims if not c.scenario.startswith("fam_")]
+    fam = [c for c in claims if c.scenario.startswith("fam_")]
+    lines = ["| claim | statement | placement | holds | measured |", "|---|---|---|---|---|"]
+    for c in paper:
+        lines.append(f"| {c.claim} | {CLAIM_TEXT[c.claim]} | {c.scenario} | "
+                     f"{'yes' if c.holds else '**NO**'} | {c.measured} |")
+    for name in ("C1", "C2", "C3", "C4"):
+        group = [c for c in fam if c.claim == name]
+        if group:
+            ok = sum(c.holds for c in group)
+            worst = min(group, key=lambda c: c.margin)
+            lines.append(f"| {name} | {CLAIM_TEXT[name]} | {len(group)} family placements "
+                         f"| {ok}/{len(group)} | worst: {worst.scenario}: {worst.measured} |")
+    return "\n".join(lines)
+
+
+def _update_block(path: Path, block: str) -> None:
+    if not path.is_file():
+        return
+    text = path.read_text(encoding="utf-8")
+    if README_START not in text or README_END not in text:
+        return
+    head, rest = text.split(README_START, 1)
+    _, tail = rest.split(README_END, 1)
+    atomic_write_text(path, f"{head}{README_START}\n{block}\n{README_END}{tail}")
+
+
+def run_reproduce(
+    out: Path, workers: int, progress: Callable[[str, int, int], None] | None = None,
+    readme: Path | None = None,
+) -> ReproduceResult:
+    t0 = time.perf_counter()
+    cfg = load_config("point-to-point")
+    fam_cfg = family_config(cfg)
+    jobs = [
+        ("sweep theta_obs", plan(cfg, out / "sweep-theta_obs", sweep="theta_obs")),
+        ("sweep d_at", plan(cfg, out / "sweep-d_at", sweep="d_at")),
+        ("family theta_obs", plan(fam_cfg, out / "family" / "theta_obs", sweep="theta_obs")),
+        ("family d_at", plan(fam_cfg, out / "family" / "d_at", sweep="d_at")),
+    ]
+    summaries = {}
+    for label, p in jobs:
+        n = len(p.runs)
+        count = [0]
+
+        def tick(_s, label=label, n=n, count=count) -> None:
+            count[0] += 1
+            if progress:
+                progress(label, count[0], n)
+
+        summaries[label] = execute(p, workers=workers, on_done=tick).summary
+    for d in ("sweep-theta_obs", "sweep-d_at"):
+        draw_xy_paths(out / d)
+    theta = pd.concat([summaries["sweep theta_obs"], summaries["family theta_obs"]])
+    dat = pd.concat([summaries["sweep d_at"], summaries["family d_at"]])
+    type1 = PAPER_TYPE1 | {p.name for p in fam_cfg.human.placements}
+    paper = {p.name for p in cfg.human.placements}
+    claims = check_all(theta, dat, type1, paper)
+    atomic_write_csv(out / "claims.csv", claims_table(claims))
+    wall = time.perf_counter() - t0
+    table = claims_markdown(claims)
+    c = cfg.controller
+    gains = (f"k_PC1 = {c.k_pc1} m/s, k_PC2 = {c.k_pc2} 1/m, k_CA1 = {c.k_ca1}, "
+             f"k_CA2 = {c.k_ca2}, k_CA3 = {c.k_ca3} m^3/s^2, k_rep = {c.k_rep} s, "
+             f"blend = {c.blend} (tau = {c.tau_per_m} 1/m, lambda = {c.blend_length_m} m), "
+             f"angle_velocity = {c.angle_velocity}, type_hysteresis = {c.type_hysteresis_deg} deg")
+    readme_text = f"""# Results
+
+Everything in this directory was written by `cobotgear reproduce --out {out}`
+(`make reproduce-figures`) in {wall:.1f} s of wall time, at commit `{git_commit() or 'n/a'}`.
+Positions are in UR's base frame (m). Redraw any figure from its CSVs with
+`cobotgear figures <dir>`.
+
+## Experiment 1: theta_OBS sweep (paper Fig. 5), d_AT = 0.2 m
+
+![Fig. 5 equivalent](sweep-theta_obs/figures/fig5_theta_obs.png)
+
+## Experiment 2: d_AT sweep (paper Fig. 6), theta_OBS = 45 deg
+
+![Fig. 6 equivalent](sweep-d_at/figures/fig6_d_at.png)
+
+## The paper's claims, as measured
+
+Gains: {gains}.
+Paper placements: `in_path` (Fig. 4b, type 1) and `beside_path` (Fig. 4c); family
+placements: centres at x in {{-0.1, 0, 0.1}} m on the segment and 3 cm off it in four
+directions (`family/`).
+
+{table}
+
+Per-placement numbers: `claims.csv`; per-run numbers: `*/summary.csv`.
+"""
+    atomic_write_text(out / "README.md", readme_text)
+    _update_block(readme or Path("README.md"), f"{table}\n\nGains: {gains}. "
+                  f"Measured by `make reproduce-figures` ({wall:.1f} s).")
+    return ReproduceResult(tuple(claims), wall, out)
