@@ -82,9 +82,19 @@ def bench_controller(repeats: int) -> tuple[float, float]:
     k = model.kinematics(q0)
     state = ControlState(
         0.0,
-        RobotState(q0, dq, k.tcp_in_base, k.tcp_rot_in_base, k.jacobian_in_base,
-                   k.jacobian_in_base[:3] @ dq, k.manipulability),
-        hand, goal, rot, zero,
+        RobotState(
+            q0,
+            dq,
+            k.tcp_in_base,
+            k.tcp_rot_in_base,
+            k.jacobian_in_base,
+            k.jacobian_in_base[:3] @ dq,
+            k.manipulability,
+        ),
+        hand,
+        goal,
+        rot,
+        zero,
     )
     if ctrl.step(state).mode.value != "avoid_type1":  # time the most expensive branch
         raise AssertionError("bench state is not a type-1 avoidance state")
@@ -130,8 +140,9 @@ def bench_loop() -> tuple[float, float]:
         wall = time.perf_counter() - t0
         steps = max(1, round(out.duration_s * cfg.sim.physics_hz))
         loops.append(wall / steps * 1e6)
-        world = _world(cfg.sim.physics_hz, cfg.robot.pedestal_height_m,
-                       cfg.sim.free_drive_damping_nms)
+        world = _world(
+            cfg.sim.physics_hz, cfg.robot.pedestal_height_m, cfg.sim.free_drive_damping_nms
+        )
         q0 = out.trace[[f"q{i}" for i in range(1, 7)]].iloc[0].to_numpy()
         world.reset(q0, np.array(spec.scenario.position), cfg.human.radius_m)
         commands = out.tick_commands

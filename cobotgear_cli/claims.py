@@ -49,9 +49,7 @@ def check_c1(theta_rows: pd.DataFrame, scenario: str, paper: bool) -> ClaimResul
     gain = float(d[-1] - d[0]) if len(d) else float("nan")
     worst_step = float(steps.min()) if len(steps) else 0.0
     margin = min(worst_step + MONOTONE_TOL_M, gain - need)
-    text = ", ".join(
-        f"{t:g}:{v * 1000:.1f}" for t, v in zip(rows["theta_obs_deg"], d, strict=True)
-    )
+    text = ", ".join(f"{t:g}:{v * 1000:.1f}" for t, v in zip(rows["theta_obs_deg"], d, strict=True))
     return ClaimResult("C1", scenario, margin >= 0.0, f"min d_RO mm by theta {text}", margin)
 
 

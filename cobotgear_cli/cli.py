@@ -60,13 +60,18 @@ def _root(
     """CobotGear: the paper's controller, its experiments and figures, headless."""
 
 
-def _default_workers() -> int:
-    return max(1, min(os.cpu_count() or 1, 8))
+DEFAULT_WORKERS = max(1, min(os.cpu_count() or 1, 8))
 
 
 def _run_experiment(
-    name: str, config: Path | None, sets: list[str] | None, seed: int | None, out: Path | None,
-    sweep: str | None, values: list[float] | None, workers: int,
+    name: str,
+    config: Path | None,
+    sets: list[str] | None,
+    seed: int | None,
+    out: Path | None,
+    sweep: str | None,
+    values: list[float] | None,
+    workers: int,
 ) -> None:
     from cobotgear_cli.config import load_config
     from cobotgear_cli.experiment import execute, plan
@@ -84,18 +89,30 @@ def _run_experiment(
         result = execute(p, workers=workers, on_done=lambda _s: bar.update(1))
     figs = draw_xy_paths(p.out_dir)
     df = result.summary
-    cols = ["run_id", "reached_goal", "duration_s", "min_d_ro_m", "min_clearance_m",
-            "max_path_deviation_m", "mode_switches"]
+    cols = [
+        "run_id",
+        "reached_goal",
+        "duration_s",
+        "min_d_ro_m",
+        "min_clearance_m",
+        "max_path_deviation_m",
+        "mode_switches",
+    ]
     typer.echo(df[cols].to_string(index=False, float_format=lambda v: f"{v:.4f}"))
-    typer.echo(f"wrote {p.out_dir}/summary.csv, {len(p.runs)} traces, "
-               f"{', '.join(str(f) for f in figs if f.suffix == '.png')} "
-               f"in {time.perf_counter() - t0:.1f} s")
+    typer.echo(
+        f"wrote {p.out_dir}/summary.csv, {len(p.runs)} traces, "
+        f"{', '.join(str(f) for f in figs if f.suffix == '.png')} "
+        f"in {time.perf_counter() - t0:.1f} s"
+    )
 
 
 @run_app.command("point-to-point")
 def run_point_to_point(
-    config: ConfigOpt = None, set_: SetOpt = None, seed: SeedOpt = None, out: OutOpt = None,
-    workers: WorkersOpt = _default_workers(),
+    config: ConfigOpt = None,
+    set_: SetOpt = None,
+    seed: SeedOpt = None,
+    out: OutOpt = None,
+    workers: WorkersOpt = DEFAULT_WORKERS,
 ) -> None:
     """Section III: the TCP moves from start to goal past each hand placement."""
     _run_experiment("point-to-point", config, set_, seed, out, None, None, workers)
@@ -116,8 +133,11 @@ def sweep(
     values: Annotated[
         str | None, typer.Option("--values", help="comma-separated, e.g. 35,40,45,50")
     ] = None,
-    config: ConfigOpt = None, set_: SetOpt = None, seed: SeedOpt = None, out: OutOpt = None,
-    workers: WorkersOpt = _default_workers(),
+    config: ConfigOpt = None,
+    set_: SetOpt = None,
+    seed: SeedOpt = None,
+    out: OutOpt = None,
+    workers: WorkersOpt = DEFAULT_WORKERS,
 ) -> None:
     """Experiments 1 and 2: sweep theta_OBS (deg) or d_AT (m) over both hand placements."""
     try:
@@ -158,7 +178,7 @@ def config_show(
 @app.command()
 def reproduce(
     out: Annotated[Path, typer.Option("--out", help="results directory")] = Path("results"),
-    workers: WorkersOpt = _default_workers(),
+    workers: WorkersOpt = DEFAULT_WORKERS,
 ) -> None:
     """Run every experiment, draw every figure, and write the claims table (results/README.md)."""
     from cobotgear_cli.reproduce import run_reproduce
@@ -208,7 +228,7 @@ def calibrate(
     candidates: Annotated[int, typer.Option("--candidates", min=1)] = 200,
     seed: Annotated[int, typer.Option("--seed")] = 0,
     out: Annotated[Path, typer.Option("--out")] = Path("results/calibration"),
-    workers: WorkersOpt = _default_workers(),
+    workers: WorkersOpt = DEFAULT_WORKERS,
 ) -> None:
     """Search the uncalibrated gains against claims C1-C4 (see docs/calibration.md)."""
     from cobotgear_cli.calibration.run import run_calibration

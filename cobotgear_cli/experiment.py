@@ -127,8 +127,13 @@ def execute(
                 write(spec, *res)
     write_json(
         out / "experiment.json",
-        {"experiment": p.experiment, "sweep": p.sweep, "runs": [s.run_id for s in p.runs],
-         "versions": package_versions(), "git_commit": git_commit()},
+        {
+            "experiment": p.experiment,
+            "sweep": p.sweep,
+            "runs": [s.run_id for s in p.runs],
+            "versions": package_versions(),
+            "git_commit": git_commit(),
+        },
     )
     rows = tuple(sorted(done.values(), key=lambda s: order[s.run_id]))
     return ExperimentResult(p, rows)

@@ -13,12 +13,12 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import pandas as pd  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
+import matplotlib.pyplot as plt
+import pandas as pd
+from matplotlib.patches import Circle
 
-from cobotgear_cli.errors import InputFileError  # noqa: E402
-from cobotgear_cli.outputs import atomic_write_bytes  # noqa: E402
+from cobotgear_cli.errors import InputFileError
+from cobotgear_cli.outputs import atomic_write_bytes
 
 SUMMARY_COLUMNS = ("run_id", "scenario", "sweep", "theta_obs_deg", "d_at_m", "hand_x", "hand_y")
 TRACE_COLUMNS = ("t", "mode", "tcp_x", "tcp_y", "goal_x", "goal_y")
@@ -61,7 +61,11 @@ def _save(fig: plt.Figure, out: Path, name: str) -> list[Path]:
     paths = []
     for ext in ("png", "pdf"):
         buf = io.BytesIO()
-        meta = {"Software": "cobotgear"} if ext == "png" else {"Creator": "cobotgear", "CreationDate": None}
+        meta = (
+            {"Software": "cobotgear"}
+            if ext == "png"
+            else {"Creator": "cobotgear", "CreationDate": None}
+        )
         fig.savefig(buf, format=ext, dpi=150, bbox_inches="tight", metadata=meta)
         path = out / f"{name}.{ext}"
         atomic_write_bytes(path, buf.getvalue())
@@ -94,9 +98,15 @@ def draw_xy_paths(results_dir: Path, hand_radius_m: float | None = None) -> list
             ax.plot(tr["tcp_x"], tr["tcp_y"], color=colour, lw=1.6, label=fmt.format(r[col]))
             if sweep == "d_at" or i == 0:
                 ax.add_patch(
-                    Circle(hand, float(r["d_at_m"]), fill=False, ls="--", lw=0.9,
-                           color=colour if sweep == "d_at" else "tab:red",
-                           label=None if sweep == "d_at" else f"d_AT zone ({r['d_at_m']:g} m)")
+                    Circle(
+                        hand,
+                        float(r["d_at_m"]),
+                        fill=False,
+                        ls="--",
+                        lw=0.9,
+                        color=colour if sweep == "d_at" else "tab:red",
+                        label=None if sweep == "d_at" else f"d_AT zone ({r['d_at_m']:g} m)",
+                    )
                 )
             free = tr[tr["mode"] == "free_drive"]
             if len(free):

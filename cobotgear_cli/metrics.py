@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from itertools import pairwise
 
 import numpy as np
 
+from cobotgear_cli.arrival import arrival_time
 from cobotgear_cli.controller import Mode
 from cobotgear_cli.sim.runner import RunOutcome
 
@@ -53,6 +55,18 @@ def deviation_from_segment(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> 
     return np.linalg.norm(points - (a + s[:, None] * ab), axis=1)
 
 
+def _duration(outcome: RunOutcome) -> float:
+    """Time to reach the goal within ``task.goal_tolerance_m`` (interpolated on the trace);
+    the simulated time of the run when it never gets there."""
+    cfg = outcome.spec.config
+    tr = outcome.trace
+    t = arrival_time(
+        tr["t"].to_numpy(), tr[["tcp_x", "tcp_y", "tcp_z"]].to_numpy(),
+        np.array(cfg.task.goal), cfg.task.goal_tolerance_m,
+    )
+    return round(t, 6) if t == t else outcome.duration_s
+
+
 def summarize(outcome: RunOutcome, sweep: str) -> RunSummary:
     spec = outcome.spec
     cfg = spec.config
@@ -65,7 +79,7 @@ def summarize(outcome: RunOutcome, sweep: str) -> RunSummary:
     count = {m: 0 for m in Mode}
     for m in modes:
         count[Mode(m)] += 1
-    switches = sum(a != b for a, b in zip(modes, modes[1:], strict=False))
+    switches = sum(a != b for a, b in pairwise(modes))
     c = cfg.controller
     return RunSummary(
         run_id=spec.run_id,
@@ -82,7 +96,7 @@ def summarize(outcome: RunOutcome, sweep: str) -> RunSummary:
         hand_z=spec.scenario.position[2],
         hand_radius_m=cfg.human.radius_m,
         reached_goal=outcome.reached_goal,
-        duration_s=outcome.duration_s,
+        duration_s=_duration(outcome),
         final_error_m=round(outcome.final_error_m, 9),
         path_length_m=float(steps.sum()),
         min_d_ro_m=float(tr["d_ro"].min()),

@@ -15,7 +15,13 @@ import pandas as pd
 from cobotgear_cli import __version__
 
 _PACKAGES = (
-    "pybullet", "pin", "example-robot-data", "numpy", "pandas", "matplotlib", "typer",
+    "pybullet",
+    "pin",
+    "example-robot-data",
+    "numpy",
+    "pandas",
+    "matplotlib",
+    "typer",
     "pydantic",
 )
 
@@ -57,7 +63,10 @@ def git_commit() -> str | None:
     try:
         res = subprocess.run(
             ["git", "-C", str(root), "rev-parse", "HEAD"],
-            capture_output=True, text=True, timeout=5, check=False,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=False,
         )
     except (OSError, subprocess.SubprocessError):
         return None
@@ -66,7 +75,10 @@ def git_commit() -> str | None:
         return None
     dirty = subprocess.run(
         ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-        capture_output=True, text=True, timeout=5, check=False,
+        capture_output=True,
+        text=True,
+        timeout=5,
+        check=False,
     ).stdout.strip()
     return commit + ("-dirty" if dirty else "")
 

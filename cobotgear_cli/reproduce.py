@@ -56,9 +56,17 @@ def family_config(cfg: ExperimentConfig) -> ExperimentConfig:
 
 def claims_table(claims: list[ClaimResult]) -> pd.DataFrame:
     return pd.DataFrame(
-        [{"claim": c.claim, "statement": CLAIM_TEXT[c.claim], "placement": c.scenario,
-          "holds": c.holds, "measured": c.measured, "margin": round(c.margin, 6)}
-         for c in claims]
+        [
+            {
+                "claim": c.claim,
+                "statement": CLAIM_TEXT[c.claim],
+                "placement": c.scenario,
+                "holds": c.holds,
+                "measured": c.measured,
+                "margin": round(c.margin, 6),
+            }
+            for c in claims
+        ]
     )
 
 
@@ -67,15 +75,19 @@ def claims_markdown(claims: list[ClaimResult]) -> str:
     fam = [c for c in claims if c.scenario.startswith("fam_")]
     lines = ["| claim | statement | placement | holds | measured |", "|---|---|---|---|---|"]
     for c in paper:
-        lines.append(f"| {c.claim} | {CLAIM_TEXT[c.claim]} | {c.scenario} | "
-                     f"{'yes' if c.holds else '**NO**'} | {c.measured} |")
+        lines.append(
+            f"| {c.claim} | {CLAIM_TEXT[c.claim]} | {c.scenario} | "
+            f"{'yes' if c.holds else '**NO**'} | {c.measured} |"
+        )
     for name in ("C1", "C2", "C3", "C4"):
         group = [c for c in fam if c.claim == name]
         if group:
             ok = sum(c.holds for c in group)
             worst = min(group, key=lambda c: c.margin)
-            lines.append(f"| {name} | {CLAIM_TEXT[name]} | {len(group)} family placements "
-                         f"| {ok}/{len(group)} | worst: {worst.scenario}: {worst.measured} |")
+            lines.append(
+                f"| {name} | {CLAIM_TEXT[name]} | {len(group)} family placements "
+                f"| {ok}/{len(group)} | worst: {worst.scenario}: {worst.measured} |"
+            )
     return "\n".join(lines)
 
 
@@ -91,7 +103,9 @@ def _update_block(path: Path, block: str) -> None:
 
 
 def run_reproduce(
-    out: Path, workers: int, progress: Callable[[str, int, int], None] | None = None,
+    out: Path,
+    workers: int,
+    progress: Callable[[str, int, int], None] | None = None,
     readme: Path | None = None,
 ) -> ReproduceResult:
     t0 = time.perf_counter()
@@ -125,14 +139,16 @@ def run_reproduce(
     wall = time.perf_counter() - t0
     table = claims_markdown(claims)
     c = cfg.controller
-    gains = (f"k_PC1 = {c.k_pc1} m/s, k_PC2 = {c.k_pc2} 1/m, k_CA1 = {c.k_ca1}, "
-             f"k_CA2 = {c.k_ca2}, k_CA3 = {c.k_ca3} m^3/s^2, k_rep = {c.k_rep} s, "
-             f"blend = {c.blend} (tau = {c.tau_per_m} 1/m, lambda = {c.blend_length_m} m), "
-             f"angle_velocity = {c.angle_velocity}, type_hysteresis = {c.type_hysteresis_deg} deg")
+    gains = (
+        f"k_PC1 = {c.k_pc1} m/s, k_PC2 = {c.k_pc2} 1/m, k_CA1 = {c.k_ca1}, "
+        f"k_CA2 = {c.k_ca2}, k_CA3 = {c.k_ca3} m^3/s^2, k_rep = {c.k_rep} s, "
+        f"blend = {c.blend} (tau = {c.tau_per_m} 1/m, lambda = {c.blend_length_m} m), "
+        f"angle_velocity = {c.angle_velocity}, type_hysteresis = {c.type_hysteresis_deg} deg"
+    )
     readme_text = f"""# Results
 
 Everything in this directory was written by `cobotgear reproduce --out {out}`
-(`make reproduce-figures`) in {wall:.1f} s of wall time, at commit `{git_commit() or 'n/a'}`.
+(`make reproduce-figures`) in {wall:.1f} s of wall time, at commit `{git_commit() or "n/a"}`.
 Positions are in UR's base frame (m). Redraw any figure from its CSVs with
 `cobotgear figures <dir>`.
 
@@ -156,6 +172,8 @@ directions (`family/`).
 Per-placement numbers: `claims.csv`; per-run numbers: `*/summary.csv`.
 """
     atomic_write_text(out / "README.md", readme_text)
-    _update_block(readme or Path("README.md"), f"{table}\n\nGains: {gains}. "
-                  f"Measured by `make reproduce-figures` ({wall:.1f} s).")
+    _update_block(
+        readme or Path("README.md"),
+        f"{table}\n\nGains: {gains}. Measured by `make reproduce-figures` ({wall:.1f} s).",
+    )
     return ReproduceResult(tuple(claims), wall, out)

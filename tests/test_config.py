@@ -18,11 +18,14 @@ def test_paper_values_loaded():
     assert {p.name for p in c.human.placements} == {"in_path", "beside_path"}
 
 
-@pytest.mark.parametrize("item,key", [
-    ("controller.d_at=0.25", "d_at"),
-    ("controller.theta_obs_deg=50", "theta_obs_deg"),
-    ("task.start=[-0.2,0.8,0.7]", "start"),
-])
+@pytest.mark.parametrize(
+    "item,key",
+    [
+        ("controller.d_at=0.25", "d_at"),
+        ("controller.theta_obs_deg=50", "theta_obs_deg"),
+        ("task.start=[-0.2,0.8,0.7]", "start"),
+    ],
+)
 def test_documented_keys_exist(item, key):
     c = load_config("point-to-point", [item])
     section = item.split(".")[0]
@@ -35,18 +38,21 @@ def test_human_position_replaces_placements():
     assert sc.name == "custom" and sc.position == (0.0, 0.84, 0.7)
 
 
-@pytest.mark.parametrize("item,needle", [
-    ("controller.d_att=0.2", "did you mean 'controller.d_at'"),
-    ("controler.d_at=0.2", "did you mean 'controller'"),
-    ("controller.d_at=-0.1", "controller.d_at"),
-    ("controller.d_dct=0.04", "d_dct"),
-    ("controller.theta_obs_deg=180", "controller.theta_obs_deg"),
-    ("controller.theta_obs_deg=0", "controller.theta_obs_deg"),
-    ("controller.d_at=abc", "controller.d_at"),
-    ("task.start=[1,2]", "task.start"),
-    ("controller.d_at", "KEY=VALUE"),
-    ("controller.d_at=[1,", "not a TOML value"),
-])
+@pytest.mark.parametrize(
+    "item,needle",
+    [
+        ("controller.d_att=0.2", "did you mean 'controller.d_at'"),
+        ("controler.d_at=0.2", "did you mean 'controller'"),
+        ("controller.d_at=-0.1", "controller.d_at"),
+        ("controller.d_dct=0.04", "d_dct"),
+        ("controller.theta_obs_deg=180", "controller.theta_obs_deg"),
+        ("controller.theta_obs_deg=0", "controller.theta_obs_deg"),
+        ("controller.d_at=abc", "controller.d_at"),
+        ("task.start=[1,2]", "task.start"),
+        ("controller.d_at", "KEY=VALUE"),
+        ("controller.d_at=[1,", "not a TOML value"),
+    ],
+)
 def test_bad_overrides_name_the_key(item, needle):
     with pytest.raises(ConfigError) as exc:
         load_config("point-to-point", [item])
@@ -62,7 +68,7 @@ def test_unknown_experiment():
 def test_invalid_toml_file(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("[experiment\nname = 1\n")
-    with pytest.raises(ConfigError, match="bad.toml: invalid TOML"):
+    with pytest.raises(ConfigError, match=r"bad\.toml: invalid TOML"):
         load_config(bad)
 
 
@@ -72,15 +78,30 @@ def test_parse_set_values():
     assert parse_set("controller.blend=exp_length") == ("controller.blend", "exp_length")
 
 
-keys = st.sampled_from([
-    "controller.d_at", "controller.d_act", "controller.d_dct", "controller.theta_obs_deg",
-    "controller.v_max", "controller.k_ca1", "task.start", "task.goal", "human.position",
-    "human.radius_m", "sim.physics_hz", "controller.blend", "nope.x", "controller.zzz",
-]) | st.text(alphabet="abcdefghijklmnopqrstuvwxyz._", min_size=1, max_size=20)
+keys = st.sampled_from(
+    [
+        "controller.d_at",
+        "controller.d_act",
+        "controller.d_dct",
+        "controller.theta_obs_deg",
+        "controller.v_max",
+        "controller.k_ca1",
+        "task.start",
+        "task.goal",
+        "human.position",
+        "human.radius_m",
+        "sim.physics_hz",
+        "controller.blend",
+        "nope.x",
+        "controller.zzz",
+    ]
+) | st.text(alphabet="abcdefghijklmnopqrstuvwxyz._", min_size=1, max_size=20)
 values = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True).map(repr),
     st.integers(-10, 10).map(str),
-    st.lists(st.floats(-2, 2), min_size=0, max_size=4).map(lambda v: "[" + ",".join(map(repr, v)) + "]"),
+    st.lists(st.floats(-2, 2), min_size=0, max_size=4).map(
+        lambda v: "[" + ",".join(map(repr, v)) + "]"
+    ),
     st.text(max_size=8),
 )
 

@@ -46,7 +46,9 @@ def surrogate_summaries(
                 upd.setdefault("d_at", 0.2)
                 upd.setdefault("theta_obs_deg", 45.0)
                 p = base.model_copy(update=upd)
-                r = run_surrogate(ControllerParams.model_validate(p.model_dump()), s, g, hand, period_s)
+                r = run_surrogate(
+                    ControllerParams.model_validate(p.model_dump()), s, g, hand, period_s
+                )
                 row = {
                     "scenario": pl.name,
                     "theta_obs_deg": p.theta_obs_deg,
@@ -87,10 +89,10 @@ def sample_gains(rng: np.random.Generator) -> dict[str, float | str]:
         return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
 
     return {
-        "type_hysteresis_deg": round(rng.uniform(0.0, 10.0), 1),
-        "k_ca1": round(logu(2e-5, 3e-3), 7),
-        "k_ca2": round(logu(1e-3, 0.2), 7),
-        "k_ca3": round(logu(1e-4, 0.2), 7),
+        "type_hysteresis_deg": round(rng.uniform(0.0, 8.0), 1),
+        "k_ca1": round(logu(3e-5, 2e-3), 7),
+        "k_ca2": round(logu(1e-3, 0.05), 7),
+        "k_ca3": round(logu(1e-3, 0.05), 7),
         "k_pc2": round(logu(5.0, 40.0), 3),
         "blend_length_m": round(rng.uniform(0.1, 0.4), 3),
         "blend": str(rng.choice(["exp_length", "exp_rate", "exp_rate_shifted"])),

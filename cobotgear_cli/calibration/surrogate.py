@@ -10,9 +10,11 @@ PyBullet (``cobotgear calibrate``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 
+from cobotgear_cli.arrival import arrival_time
 from cobotgear_cli.controller import (
     CobotGearController,
     ControllerParams,
@@ -89,13 +91,15 @@ def run_surrogate(
         max_dev = max(max_dev, float(np.linalg.norm(x - (start + s * seg))))
         path.append(x.copy())
         t += period_s
-    switches = sum(a != b for a, b in zip(modes, modes[1:], strict=False))
+    switches = sum(a != b for a, b in pairwise(modes))
+    pts = np.array(path)
+    arrival = arrival_time(np.arange(len(pts)) * period_s, pts, goal, 0.01)
     return SurrogateRun(
         min_d_ro_m=min_d,
-        duration_s=t,
+        duration_s=arrival if arrival == arrival else timeout_s,
         max_deviation_m=max_dev,
         reached_goal=reached or float(np.linalg.norm(x - goal)) < 0.01,
         mode_switches=switches,
         free_drive="free_drive" in modes,
-        path=np.array(path),
+        path=pts,
     )

@@ -15,7 +15,6 @@ exponential (docs/interpretation.md, I2 and I3). The reading is ``params.blend``
 from __future__ import annotations
 
 import math
-
 from collections.abc import Sequence
 
 from cobotgear_cli.controller.params import ControllerParams

@@ -41,14 +41,19 @@ class CobotGearController:
         self.params = params
         self.limits = limits
         self.selector = ModeSelector(
-            params.d_at, params.d_act, params.d_dct, params.theta_obs_deg,
+            params.d_at,
+            params.d_act,
+            params.d_dct,
+            params.theta_obs_deg,
             params.type_hysteresis_deg,
         )
         self._last_v: Vec3 = ZERO
+        self._base_ref: Vec3 | None = None
 
     def reset(self) -> None:
         self.selector.reset()
         self._last_v = ZERO
+        self._base_ref = None
 
     def _stop(self, mode: Mode, d_ro: float) -> ControlOutput:
         self._last_v = ZERO
@@ -92,16 +97,24 @@ class CobotGearController:
 
         mode = self.selector.select(d_ro, cos_angle)
         if mode is Mode.FREE_DRIVE:
+            self._base_ref = None
             return self._stop(Mode.FREE_DRIVE, d_ro)
 
         weight = 0.0
         degenerate = False
         if mode is Mode.POSITION:
+            self._base_ref = None
             v = v_pc
         else:
             dist_goal = norm(error)
             n_rg = scale(error, -1.0 / dist_goal) if dist_goal > 1e-9 else ZERO
-            force = repulsive_force(mode is Mode.AVOID_TYPE1, n_ro, d_ro, v_dir, n_rg, tcp, p)
+            imminent = mode is Mode.AVOID_TYPE1
+            toward_base = scale(tcp, -1.0)  # -x_R
+            if p.c_rule == "latched":
+                if self._base_ref is None and imminent:
+                    self._base_ref = toward_base
+                toward_base = self._base_ref or toward_base
+            force = repulsive_force(imminent, n_ro, d_ro, v_dir, n_rg, toward_base, p)
             degenerate = force.degenerate
             v_rep = repulsive_velocity(v_r, force.total, p)
             weight = blend_weight(d_ro, p)
@@ -113,12 +126,23 @@ class CobotGearController:
             p.omega_max_radps,
         )
         cmd = map_to_joints(
-            robot.jacobian_in_base, (*v, *omega), self.limits.speed_radps,
-            p.dls_lambda_max, p.dls_w0, robot.manipulability,
+            robot.jacobian_in_base,
+            (*v, *omega),
+            self.limits.speed_radps,
+            p.dls_lambda_max,
+            p.dls_w0,
+            robot.manipulability,
         )
         v_out = scale(v, cmd.scale)
         self._last_v = v_out
         return ControlOutput(
-            cmd.dq_radps, mode, np.array(v_out), d_ro, cos_angle, weight, cmd.scale,
-            cmd.damping, degenerate,
+            cmd.dq_radps,
+            mode,
+            np.array(v_out),
+            d_ro,
+            cos_angle,
+            weight,
+            cmd.scale,
+            cmd.damping,
+            degenerate,
         )

@@ -54,9 +54,7 @@ def damping(manipulability: float, lambda_max: float, w0: float) -> float:
     return 0.0
 
 
-def damped_least_squares(
-    jacobian: np.ndarray, twist: np.ndarray, lam2: float
-) -> np.ndarray:
+def damped_least_squares(jacobian: np.ndarray, twist: np.ndarray, lam2: float) -> np.ndarray:
     """qdot = J^T (J J^T + lambda^2 I)^-1 twist; with lambda = 0 it is J^-1 twist."""
     if lam2 == 0.0:
         return np.linalg.solve(jacobian, twist)

@@ -18,10 +18,10 @@ type 2 until it falls below theta_OBS - h; on entering the zone the plain test a
 from __future__ import annotations
 
 import math
-from enum import Enum
+from enum import StrEnum
 
 
-class Mode(str, Enum):
+class Mode(StrEnum):
     """Controller mode, as written in the ``mode`` column of traces."""
 
     POSITION = "position"

@@ -16,6 +16,7 @@ BlendForm = Literal["exp_rate", "exp_rate_shifted", "exp_length"]
 TanhForm = Literal["elementwise", "norm"]
 VelocitySource = Literal["measured", "commanded"]
 AngleVelocity = Literal["measured", "commanded", "nominal"]
+CRule = Literal["per_tick", "latched"]
 
 
 class ControllerParams(BaseModel):
@@ -63,6 +64,11 @@ class ControllerParams(BaseModel):
         description="velocity whose angle to n_RO classifies the obstacle: measured v_R, the "
         "last command, or the position controller's nominal v_PC",
     )
+    c_rule: CRule = Field(
+        "latched",
+        description="reference of the c1/c2 rule: the TCP-to-base direction -x_R of every "
+        "tick (printed), or the one at the first type-1 tick of the avoidance episode",
+    )
     k_ori: float = Field(2.0, ge=0.0, le=50.0, description="orientation-hold gain, 1/s")
     omega_max_radps: float = Field(0.5, gt=0.0, le=10.0, description="tool angular speed cap")
     dls_lambda_max: float = Field(0.05, ge=0.0, le=1.0, description="max DLS damping")
@@ -80,9 +86,7 @@ class ControllerParams(BaseModel):
             if isinstance(value, float) and not math.isfinite(value):
                 raise ValueError(f"{name} must be finite")
         if self.d_dct <= self.d_act:
-            raise ValueError(
-                f"d_dct ({self.d_dct} m) must be greater than d_act ({self.d_act} m)"
-            )
+            raise ValueError(f"d_dct ({self.d_dct} m) must be greater than d_act ({self.d_act} m)")
         if self.type_hysteresis_deg >= min(self.theta_obs_deg, 180.0 - self.theta_obs_deg):
             raise ValueError("type_hysteresis_deg must be below theta_obs_deg and 180 - theta")
         if self.d_at <= self.d_act:

@@ -41,14 +41,14 @@ def _perpendicular_part(v: Vec3, n: Vec3) -> Vec3:
     return sub(v, scale(n, dot(v, n)))
 
 
-def toward_base_perpendicular(n_ro: Sequence[float], tcp_in_base: Sequence[float]) -> Vec3:
-    """Unit vector perpendicular to n_RO that points most toward the robot base (-x_R).
+def toward_base_perpendicular(n_ro: Sequence[float], toward_base: Sequence[float]) -> Vec3:
+    """Unit vector perpendicular to n_RO that points most along ``toward_base`` (-x_R).
 
-    The fallback when the printed cross products vanish. If -x_R is itself parallel to
-    n_RO, the base z axis, then the base x axis, give the direction.
+    The fallback when the printed cross products vanish. If ``toward_base`` is itself
+    parallel to n_RO, the base z axis, then the base x axis, give the direction.
     """
     n = v3(n_ro)
-    for candidate in (scale(v3(tcp_in_base), -1.0), _BASE_Z, _BASE_X):
+    for candidate in (v3(toward_base), _BASE_Z, _BASE_X):
         p = _perpendicular_part(candidate, n)
         length = norm(p)
         if length > 1e-6 * max(1.0, norm(candidate)):
@@ -57,24 +57,25 @@ def toward_base_perpendicular(n_ro: Sequence[float], tcp_in_base: Sequence[float
 
 
 def rotational_direction(
-    aux: Sequence[float], n_ro: Sequence[float], tcp_in_base: Sequence[float]
+    aux: Sequence[float], n_ro: Sequence[float], toward_base: Sequence[float]
 ) -> RotationalTerm:
     """Eqs. (5)-(6) and (8)-(9) with the c rule: the oriented unit vector c * n_b.
 
     a = aux x n_RO, b = a x n_RO (so b = -(aux perpendicular to n_RO)); c = +1 when the
-    angle between n_b and -x_R (TCP toward base) is below pi/2, else -1. When aux is
-    (nearly) parallel to n_RO, or zero, a and b vanish: the head-on case that the type-1
-    branch exists for. Then the direction is the one perpendicular to n_RO that points
-    toward the base (docs/interpretation.md, I4), which is what the c rule selects anyway.
+    angle between n_b and the robot-base direction ``toward_base`` (the paper's -x_R) is
+    below pi/2, else -1. When aux is (nearly) parallel to n_RO, or zero, a and b vanish:
+    the head-on case that the type-1 branch exists for. Then the direction is the one
+    perpendicular to n_RO that points most toward the base (docs/interpretation.md, I4),
+    which is what the c rule selects anyway.
     """
-    aux3, n, x = v3(aux), v3(n_ro), v3(tcp_in_base)
+    aux3, n = v3(aux), v3(n_ro)
     b = cross(cross(aux3, n), n)
     norm_b = norm(b)
     size = norm(aux3)
     if size < 1e-12 or norm_b <= 1e-6 * size:
-        return RotationalTerm(toward_base_perpendicular(n, x), 1.0, True)
+        return RotationalTerm(toward_base_perpendicular(n, toward_base), 1.0, True)
     n_b = scale(b, 1.0 / norm_b)
-    c = 1.0 if -dot(n_b, x) > 0.0 else -1.0
+    c = 1.0 if dot(n_b, v3(toward_base)) > 0.0 else -1.0
     return RotationalTerm(scale(n_b, c), c, False)
 
 
@@ -94,21 +95,21 @@ def repulsive_force(
     rho_m: float,
     v_dir: Sequence[float],
     n_rg: Sequence[float],
-    tcp_in_base: Sequence[float],
+    toward_base: Sequence[float],
     params: ControllerParams,
 ) -> RepulsiveForce:
     """F_rep: eq. (11) F1 + F2 + F3 for an imminent (type 1) obstacle, eq. (14) F1 otherwise.
 
     ``v_dir`` is the TCP velocity used for a_1 (eq. 5), ``n_rg`` the unit TCP-to-goal
-    vector used for a_2 (eq. 8).
+    vector used for a_2 (eq. 8), ``toward_base`` the reference of the c rule (-x_R).
     """
     f1 = f_rep1(n_ro, rho_m, params)
     if not imminent:
         return RepulsiveForce(f1, f1, ZERO, ZERO, False)
     r = clamp_rho(rho_m, params)
     inv_r2 = 1.0 / (r * r)
-    t2 = rotational_direction(v_dir, n_ro, tcp_in_base)
-    t3 = rotational_direction(n_rg, n_ro, tcp_in_base)
+    t2 = rotational_direction(v_dir, n_ro, toward_base)
+    t3 = rotational_direction(n_rg, n_ro, toward_base)
     f2 = scale(t2.direction, params.k_ca2 * inv_r2)  # eq. (7)
     f3 = scale(t3.direction, params.k_ca3 * inv_r2)  # eq. (10)
     return RepulsiveForce(add(add(f1, f2), f3), f1, f2, f3, t2.degenerate or t3.degenerate)

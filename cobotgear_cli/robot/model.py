@@ -53,7 +53,10 @@ def ur_manipulability(q: np.ndarray, a2: float, a3: float, d5: float) -> float:
     """
     q2, q3, q4, q5 = float(q[1]), float(q[2]), float(q[3]), float(q[4])
     return abs(
-        a2 * a3 * math.sin(q3) * math.sin(q5)
+        a2
+        * a3
+        * math.sin(q3)
+        * math.sin(q5)
         * (a2 * math.cos(q2) + a3 * math.cos(q2 + q3) + d5 * math.sin(q2 + q3 + q4))
     )
 
@@ -133,9 +136,7 @@ class UR10Model:
         """The elbow-up seed, its pan joint turned so the arm faces the target."""
         seed = ELBOW_UP_SEED_RAD.copy()
         tcp = self.kinematics(seed).tcp_in_base
-        seed[0] += math.atan2(position_in_base[1], position_in_base[0]) - math.atan2(
-            tcp[1], tcp[0]
-        )
+        seed[0] += math.atan2(position_in_base[1], position_in_base[0]) - math.atan2(tcp[1], tcp[0])
         seed[0] = math.atan2(math.sin(seed[0]), math.cos(seed[0]))
         return seed
 

@@ -17,13 +17,15 @@ def share_dir() -> Path:
     try:
         dist = importlib.metadata.distribution("example-robot-data")
     except importlib.metadata.PackageNotFoundError as exc:  # pragma: no cover
-        raise CobotGearError("example-robot-data is not installed (pip install example-robot-data)") from exc
+        raise CobotGearError(
+            "example-robot-data is not installed (pip install example-robot-data)"
+        ) from exc
     candidates = [Path(str(dist.locate_file("cmeel.prefix/share")))]
     try:  # older releases ship a python module with its own path helper
         import example_robot_data  # type: ignore[import-not-found]
 
         candidates.append(Path(example_robot_data.getModelPath(_RELATIVE)).parent)
-    except Exception:  # noqa: BLE001 - optional fallback only
+    except Exception:
         pass
     for c in candidates:
         if (c / _RELATIVE).is_file():

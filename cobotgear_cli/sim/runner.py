@@ -80,7 +80,9 @@ def _world(physics_hz: float, pedestal_height_m: float, damping: float) -> World
     )
 
 
-def start_configuration(model: UR10Model, config: ExperimentConfig) -> tuple[np.ndarray, np.ndarray]:
+def start_configuration(
+    model: UR10Model, config: ExperimentConfig
+) -> tuple[np.ndarray, np.ndarray]:
     """IK for the start from the elbow-up seed; the goal is checked reachable with the same
     (held) tool orientation. Returns (q0, held rotation). Raises UnreachableError."""
     start = np.array(config.task.start)
@@ -114,7 +116,7 @@ def simulate(
     goal_vel = np.zeros(3)
     dt = 1.0 / sim.physics_hz
     n_tick, n_trace = sim.steps_per_tick, sim.steps_per_trace
-    max_steps = int(math.ceil(cfg.task.timeout_s * sim.physics_hz))
+    max_steps = math.ceil(cfg.task.timeout_s * sim.physics_hz)
     damping = sim.free_drive_damping_nms
     rows: list[list[object]] = []
     tick_modes: list[str] = []
@@ -145,8 +147,20 @@ def simulate(
             if err < cfg.task.settle_tolerance_m and float(np.linalg.norm(v_tcp)) < 0.005:
                 reached = True
             state = ControlState(
-                t, RobotState(q, dq, kin.tcp_in_base, kin.tcp_rot_in_base, kin.jacobian_in_base,
-                              v_tcp, kin.manipulability), est, goal, rot_goal, goal_vel,
+                t,
+                RobotState(
+                    q,
+                    dq,
+                    kin.tcp_in_base,
+                    kin.tcp_rot_in_base,
+                    kin.jacobian_in_base,
+                    v_tcp,
+                    kin.manipulability,
+                ),
+                est,
+                goal,
+                rot_goal,
+                goal_vel,
             )
             out = controller.step(state)
             mode = out.mode
@@ -161,9 +175,21 @@ def simulate(
         if need_trace:
             tcp = kin.tcp_in_base
             rows.append(
-                [round(t, 9), mode.value, *q, *dq, *tcp, *goal, *true_hand, *meas,
-                 float(np.linalg.norm(true_hand - tcp)), world.clearance_m(),
-                 int(world.hand_in_contact()), *out_v, weight]
+                [
+                    round(t, 9),
+                    mode.value,
+                    *q,
+                    *dq,
+                    *tcp,
+                    *goal,
+                    *true_hand,
+                    *meas,
+                    float(np.linalg.norm(true_hand - tcp)),
+                    world.clearance_m(),
+                    int(world.hand_in_contact()),
+                    *out_v,
+                    weight,
+                ]
             )
         if reached:
             break

@@ -43,9 +43,7 @@ class World:
         floor = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
         self.floor = pb.createMultiBody(0.0, floor, physicsClientId=c)
         h = spec.pedestal_height_m
-        ped = pb.createCollisionShape(
-            pb.GEOM_CYLINDER, radius=0.12, height=h, physicsClientId=c
-        )
+        ped = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=0.12, height=h, physicsClientId=c)
         self.pedestal = pb.createMultiBody(
             0.0, ped, basePosition=[0.0, 0.0, h / 2.0], physicsClientId=c
         )
@@ -111,7 +109,9 @@ class World:
             return
         self._hand_at = p
         pb.resetBasePositionAndOrientation(
-            self.hand, self.base_to_world(hand_in_base).tolist(), [0, 0, 0, 1],
+            self.hand,
+            self.base_to_world(hand_in_base).tolist(),
+            [0, 0, 0, 1],
             physicsClientId=self.client,
         )
 
@@ -128,8 +128,11 @@ class World:
         if self.free_drive:
             self.free_drive = False
         pb.setJointMotorControlArray(
-            self.robot, self.joints, pb.VELOCITY_CONTROL,
-            targetVelocities=[float(v) for v in dq_radps], forces=self._efforts,
+            self.robot,
+            self.joints,
+            pb.VELOCITY_CONTROL,
+            targetVelocities=[float(v) for v in dq_radps],
+            forces=self._efforts,
             physicsClientId=self.client,
         )
 
@@ -137,8 +140,12 @@ class World:
         """Switch the motors off so that torque control (gravity compensation) takes over."""
         if not self.free_drive:
             pb.setJointMotorControlArray(
-                self.robot, self.joints, pb.VELOCITY_CONTROL,
-                targetVelocities=[0.0] * 6, forces=[0.0] * 6, physicsClientId=self.client,
+                self.robot,
+                self.joints,
+                pb.VELOCITY_CONTROL,
+                targetVelocities=[0.0] * 6,
+                forces=[0.0] * 6,
+                physicsClientId=self.client,
             )
             self.free_drive = True
 
@@ -146,7 +153,10 @@ class World:
         """Joint torques for this physics step (free drive); clipped to the URDF efforts."""
         tau = np.clip(tau_nm, -np.asarray(self._efforts), np.asarray(self._efforts))
         pb.setJointMotorControlArray(
-            self.robot, self.joints, pb.TORQUE_CONTROL, forces=[float(t) for t in tau],
+            self.robot,
+            self.joints,
+            pb.TORQUE_CONTROL,
+            forces=[float(t) for t in tau],
             physicsClientId=self.client,
         )
 
@@ -154,8 +164,12 @@ class World:
         """External force (N, base frame) at the TCP for this physics step: the push hook."""
         f_world = _RZ_PI @ np.asarray(force_in_base, dtype=float)
         pb.applyExternalForce(
-            self.robot, self.tool0_link, f_world.tolist(), self.base_to_world(tcp_in_base).tolist(),
-            pb.WORLD_FRAME, physicsClientId=self.client,
+            self.robot,
+            self.tool0_link,
+            f_world.tolist(),
+            self.base_to_world(tcp_in_base).tolist(),
+            pb.WORLD_FRAME,
+            physicsClientId=self.client,
         )
 
     def step(self) -> None:

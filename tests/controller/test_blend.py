@@ -15,12 +15,18 @@ def test_hand_computed_weights():
     shifted = p.model_copy(update={"blend": "exp_rate_shifted"})
     assert math.isclose(blend_weight(0.1, shifted), math.exp(-1))
     assert blend_weight(0.03, shifted) == 1.0
-    assert math.isclose(blend_weight(0.1, p.model_copy(update={"blend": "exp_length"})),
-                        math.exp(-0.5))
+    assert math.isclose(
+        blend_weight(0.1, p.model_copy(update={"blend": "exp_length"})), math.exp(-0.5)
+    )
 
 
-@given(st.sampled_from(FORMS), st.floats(0.1, 100), st.floats(0.01, 1.0),
-       st.floats(-1.0, 5.0), st.floats(0.0, 5.0))
+@given(
+    st.sampled_from(FORMS),
+    st.floats(0.1, 100),
+    st.floats(0.01, 1.0),
+    st.floats(-1.0, 5.0),
+    st.floats(0.0, 5.0),
+)
 def test_weight_in_unit_interval_and_non_increasing(form, tau, length, rho, extra):
     p = ControllerParams(blend=form, tau_per_m=tau, blend_length_m=length)
     w1, w2 = blend_weight(rho, p), blend_weight(rho + extra, p)

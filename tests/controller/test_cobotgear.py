@@ -10,7 +10,6 @@ from cobotgear_cli.controller import (
     ControllerParams,
     ControlState,
     HandEstimate,
-    JointLimits,
     Mode,
     RobotState,
 )
@@ -26,10 +25,13 @@ def make_state(q, dq, hand, t=0.0, stamp=0.0, valid=True, goal=GOAL):
     v = k.jacobian_in_base[:3] @ dq
     return ControlState(
         t,
-        RobotState(q, dq, k.tcp_in_base, k.tcp_rot_in_base, k.jacobian_in_base, v,
-                   k.manipulability),
+        RobotState(
+            q, dq, k.tcp_in_base, k.tcp_rot_in_base, k.jacobian_in_base, v, k.manipulability
+        ),
         HandEstimate(np.asarray(hand, dtype=float), stamp, valid),
-        goal, np.diag([1.0, -1.0, -1.0]), np.zeros(3),
+        goal,
+        np.diag([1.0, -1.0, -1.0]),
+        np.zeros(3),
     )
 
 
@@ -52,12 +54,15 @@ def test_hand_at_tcp_is_free_drive_with_zero_command():
     assert np.all(out.dq_radps == 0.0)
 
 
-@pytest.mark.parametrize("hand,valid,stamp", [
-    ((np.nan, 0.8, 0.7), True, 0.0),
-    ((np.inf, 0.8, 0.7), True, 0.0),
-    ((0.0, 0.8, 0.7), False, 0.0),
-    ((0.0, 0.8, 0.7), True, -1.0),  # 1 s old: stale
-])
+@pytest.mark.parametrize(
+    "hand,valid,stamp",
+    [
+        ((np.nan, 0.8, 0.7), True, 0.0),
+        ((np.inf, 0.8, 0.7), True, 0.0),
+        ((0.0, 0.8, 0.7), False, 0.0),
+        ((0.0, 0.8, 0.7), True, -1.0),  # 1 s old: stale
+    ],
+)
 def test_broken_or_stale_hand_stops(hand, valid, stamp):
     c = CobotGearController(ControllerParams(), LIMITS)
     out = c.step(make_state(Q0, np.ones(6) * 0.1, hand, stamp=stamp, valid=valid))
@@ -91,8 +96,9 @@ anyf = st.floats(allow_nan=True, allow_infinity=True)
     theta=st.floats(1.0, 179.0),
     source=st.sampled_from(["measured", "commanded"]),
 )
-def test_output_finite_and_within_limits_for_any_input(q, dq, hand, near, use_near, stamp,
-                                                       theta, source):
+def test_output_finite_and_within_limits_for_any_input(
+    q, dq, hand, near, use_near, stamp, theta, source
+):
     q = np.array(q)
     params = ControllerParams(theta_obs_deg=theta, velocity_source=source)
     c = CobotGearController(params, LIMITS)
@@ -107,8 +113,11 @@ def test_output_finite_and_within_limits_for_any_input(q, dq, hand, near, use_ne
 
 def test_near_singular_configurations_stay_within_limits():
     c = CobotGearController(ControllerParams(), LIMITS)
-    for q in (np.zeros(6), np.array([0, -np.pi / 2, 0, -np.pi / 2, 0, 0]),
-              np.array([0.3, -1.0, 1e-6, -1.0, 1e-6, 0.0])):
+    for q in (
+        np.zeros(6),
+        np.array([0, -np.pi / 2, 0, -np.pi / 2, 0, 0]),
+        np.array([0.3, -1.0, 1e-6, -1.0, 1e-6, 0.0]),
+    ):
         out = c.step(make_state(q, np.zeros(6), (0.0, 0.8, 0.7)))
         assert np.all(np.isfinite(out.dq_radps))
         assert np.all(np.abs(out.dq_radps) <= LIMITS.speed_radps)

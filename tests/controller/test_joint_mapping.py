@@ -54,8 +54,11 @@ def test_non_finite_input_gives_zero_command():
     assert np.all(map_to_joints(j, np.ones(6), LIM, 0.05, 0.01, np.nan).dq_radps >= -LIM)
 
 
-@given(st.lists(st.floats(-1e6, 1e6), min_size=36, max_size=36),
-       st.lists(st.floats(-10, 10), min_size=6, max_size=6), st.floats(0, 1))
+@given(
+    st.lists(st.floats(-1e6, 1e6), min_size=36, max_size=36),
+    st.lists(st.floats(-10, 10), min_size=6, max_size=6),
+    st.floats(0, 1),
+)
 def test_any_finite_input_within_limits(jvals, tw, w):
     cmd = map_to_joints(np.array(jvals).reshape(6, 6), np.array(tw), LIM, 0.05, 0.01, w)
     assert np.all(np.isfinite(cmd.dq_radps))

@@ -7,8 +7,9 @@ COS_SIDE = 0.0  # 90 degrees
 
 
 def sel(h=0.0):
-    return ModeSelector(d_at_m=0.2, d_act_m=0.05, d_dct_m=0.15, theta_obs_deg=45.0,
-                        hysteresis_deg=h)
+    return ModeSelector(
+        d_at_m=0.2, d_act_m=0.05, d_dct_m=0.15, theta_obs_deg=45.0, hysteresis_deg=h
+    )
 
 
 def test_position_outside_d_at():
@@ -66,8 +67,14 @@ def test_type_hysteresis():
 
 
 @pytest.mark.parametrize(
-    "args", [(0.2, 0.05, 0.05, 45.0), (0.2, 0.05, 0.04, 45.0), (0.2, 0.05, 0.2, 0.0),
-             (0.2, 0.05, 0.2, 180.0), (0.04, 0.05, 0.2, 45.0)]
+    "args",
+    [
+        (0.2, 0.05, 0.05, 45.0),
+        (0.2, 0.05, 0.04, 45.0),
+        (0.2, 0.05, 0.2, 0.0),
+        (0.2, 0.05, 0.2, 180.0),
+        (0.04, 0.05, 0.2, 45.0),
+    ],
 )
 def test_invalid_thresholds_rejected(args):
     with pytest.raises(ValueError):

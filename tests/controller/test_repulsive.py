@@ -45,13 +45,13 @@ def test_rotational_hand_computed():
     # TCP at (0.2, 0.8, 0.7), obstacle straight ahead along +x, moving along +x with a
     # small +y component: b = -(v perpendicular) = (0, -0.05, 0), which already points
     # toward the base (-x_R has y = -0.8), so c = +1 and n_b = (0, -1, 0).
-    tcp = (0.2, 0.8, 0.7)
-    t = rotational_direction((0.2, 0.05, 0.0), (1.0, 0.0, 0.0), tcp)
+    to_base = (-0.2, -0.8, -0.7)  # -x_R
+    t = rotational_direction((0.2, 0.05, 0.0), (1.0, 0.0, 0.0), to_base)
     assert not t.degenerate
     assert t.c == 1.0
     assert np.allclose(t.direction, (0.0, -1.0, 0.0))
     # moving with a -y component: b = (0, +0.05, 0) points away from the base, c = -1
-    t = rotational_direction((0.2, -0.05, 0.0), (1.0, 0.0, 0.0), tcp)
+    t = rotational_direction((0.2, -0.05, 0.0), (1.0, 0.0, 0.0), to_base)
     assert t.c == -1.0
     assert np.allclose(t.direction, (0.0, -1.0, 0.0))
 
@@ -59,7 +59,7 @@ def test_rotational_hand_computed():
 def test_head_on_fallback_points_toward_base():
     tcp = np.array([-0.1, 0.8, 0.7])
     n_ro = np.array([1.0, 0.0, 0.0])
-    t = rotational_direction(n_ro * 0.2, n_ro, tcp)
+    t = rotational_direction(n_ro * 0.2, n_ro, -tcp)
     assert t.degenerate
     expected = unit([0.0, -0.8, -0.7])
     assert np.allclose(t.direction, expected)
@@ -67,7 +67,7 @@ def test_head_on_fallback_points_toward_base():
 
 def test_fallback_when_base_is_behind_obstacle_line():
     # -x_R parallel to n_RO: falls back to the base z axis, still perpendicular
-    d = toward_base_perpendicular((0.0, -1.0, 0.0), (0.0, 0.8, 0.0))
+    d = toward_base_perpendicular((0.0, -1.0, 0.0), (0.0, -0.8, 0.0))
     assert abs(float(np.dot(d, (0.0, -1.0, 0.0)))) < 1e-12
     assert math.isclose(float(np.linalg.norm(d)), 1.0)
 
@@ -76,7 +76,7 @@ def test_fallback_when_base_is_behind_obstacle_line():
 def test_rotational_forces_perpendicular_and_toward_base(aux, n, tcp):
     assume(np.linalg.norm(n) > 1e-3 and np.linalg.norm(tcp) > 1e-3)
     n_ro = unit(n)
-    t = rotational_direction(aux, n_ro, tcp)
+    t = rotational_direction(aux, n_ro, -np.asarray(tcp))
     d = np.asarray(t.direction)
     assert math.isclose(float(np.linalg.norm(d)), 1.0, rel_tol=1e-9)
     assert abs(float(d @ n_ro)) < 1e-6
@@ -86,7 +86,7 @@ def test_rotational_forces_perpendicular_and_toward_base(aux, n, tcp):
 
 
 def test_type2_is_f_rep1_only_and_type1_sums_three():
-    n_ro, tcp = (1.0, 0.0, 0.0), (0.0, 0.8, 0.7)
+    n_ro, tcp = (1.0, 0.0, 0.0), (0.0, -0.8, -0.7)
     f2 = repulsive_force(False, n_ro, 0.1, (0.2, 0.01, 0.0), n_ro, tcp, P)
     assert np.allclose(f2.total, f2.f1) and np.allclose(f2.f2, 0) and np.allclose(f2.f3, 0)
     f1 = repulsive_force(True, n_ro, 0.1, (0.2, 0.01, 0.0), n_ro, tcp, P)

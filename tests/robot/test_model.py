@@ -22,12 +22,14 @@ def dh_flange(q):
     for i in range(6):
         ct, st_ = math.cos(q[i]), math.sin(q[i])
         ca, sa = math.cos(ALPHA[i]), math.sin(ALPHA[i])
-        t = t @ np.array([
-            [ct, -st_ * ca, st_ * sa, A[i] * ct],
-            [st_, ct * ca, -ct * sa, A[i] * st_],
-            [0, sa, ca, D[i]],
-            [0, 0, 0, 1],
-        ])
+        t = t @ np.array(
+            [
+                [ct, -st_ * ca, st_ * sa, A[i] * ct],
+                [st_, ct * ca, -ct * sa, A[i] * st_],
+                [0, sa, ca, D[i]],
+                [0, 0, 0, 1],
+            ]
+        )
     return t
 
 
@@ -76,8 +78,9 @@ def test_jacobian_matches_finite_differences(q):
 @pytest.mark.parametrize("q", QS[:5])
 def test_manipulability_closed_form_is_det_j(q):
     k = UR10Model((0.0, 0.03, 0.1)).kinematics(q)
-    assert math.isclose(k.manipulability, abs(np.linalg.det(k.jacobian_in_base)),
-                        rel_tol=1e-6, abs_tol=1e-9)
+    assert math.isclose(
+        k.manipulability, abs(np.linalg.det(k.jacobian_in_base)), rel_tol=1e-6, abs_tol=1e-9
+    )
 
 
 def test_jacobian_matches_pybullet():
@@ -85,17 +88,24 @@ def test_jacobian_matches_pybullet():
     try:
         pb.setAdditionalSearchPath(str(share_dir()), physicsClientId=c)
         r = pb.loadURDF(str(ur10_urdf()), useFixedBase=True, physicsClientId=c)
-        tool0 = next(j for j in range(pb.getNumJoints(r, physicsClientId=c))
-                     if pb.getJointInfo(r, j, physicsClientId=c)[12] == b"tool0")
-        movable = [j for j in range(pb.getNumJoints(r, physicsClientId=c))
-                   if pb.getJointInfo(r, j, physicsClientId=c)[2] == pb.JOINT_REVOLUTE]
+        tool0 = next(
+            j
+            for j in range(pb.getNumJoints(r, physicsClientId=c))
+            if pb.getJointInfo(r, j, physicsClientId=c)[12] == b"tool0"
+        )
+        movable = [
+            j
+            for j in range(pb.getNumJoints(r, physicsClientId=c))
+            if pb.getJointInfo(r, j, physicsClientId=c)[2] == pb.JOINT_REVOLUTE
+        ]
         m = UR10Model((0.0, 0.0, 0.0))
         rz = np.diag([-1.0, -1.0, 1.0])  # base_link (PyBullet world) -> UR base
         for q in QS[:4]:
             for j, qj in zip(movable, q, strict=True):
                 pb.resetJointState(r, j, qj, physicsClientId=c)
-            lin, ang = pb.calculateJacobian(r, tool0, [0, 0, 0], list(q), [0.0] * 6, [0.0] * 6,
-                                            physicsClientId=c)
+            lin, ang = pb.calculateJacobian(
+                r, tool0, [0, 0, 0], list(q), [0.0] * 6, [0.0] * 6, physicsClientId=c
+            )
             jb = np.vstack([rz @ np.array(lin), rz @ np.array(ang)])
             assert np.allclose(m.kinematics(q).jacobian_in_base, jb, atol=1e-6)
             pos = pb.getLinkState(r, tool0, computeForwardKinematics=True, physicsClientId=c)[4]

@@ -17,14 +17,14 @@ def setup():
 
 
 def test_pinocchio_and_pybullet_agree_on_flange_in_base_frame(setup):
-    cfg, model, world, q0 = setup
+    _, _, world, q0 = setup
     world.reset(q0, np.array([0.0, -1.0, 0.5]), 0.04)
     flange = robot_model((0.0, 0.0, 0.0)).kinematics(q0).tcp_in_base
     assert np.allclose(world.tcp_from_bullet(), flange, atol=1e-6)
 
 
 def test_clearance_and_contact_against_pybullet_queries(setup):
-    cfg, model, world, q0 = setup
+    _, _, world, q0 = setup
     flange = robot_model((0.0, 0.0, 0.0)).kinematics(q0).tcp_in_base
     world.reset(q0, flange + np.array([0.0, 0.0, 0.6]), 0.04)
     far = world.clearance_m()
