@@ -48,7 +48,7 @@ class ReproduceResult:
 
 
 def family_config(cfg: ExperimentConfig) -> ExperimentConfig:
-    fam = placement_family(cfg.task.start, cfg.task.goal, xs=(-0.1, 0.0, 0.1), directions=4)
+    fam = placement_family(cfg.task.start, cfg.task.goal, xs=(-0.05, 0.0, 0.05), directions=4)
     data = cfg.model_dump(mode="json", exclude_none=True)
     data["human"]["placements"] = [{"name": p.name, "position": list(p.position)} for p in fam]
     return ExperimentConfig.model_validate(data)
@@ -164,7 +164,7 @@ Positions are in UR's base frame (m). Redraw any figure from its CSVs with
 
 Gains: {gains}.
 Paper placements: `in_path` (Fig. 4b, type 1) and `beside_path` (Fig. 4c); family
-placements: centres at x in {{-0.1, 0, 0.1}} m on the segment and 3 cm off it in four
+placements: centres at x in {{-0.05, 0, 0.05}} m on the segment and 3 cm off it in four
 directions (`family/`).
 
 {table}

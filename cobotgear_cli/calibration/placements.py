@@ -46,7 +46,7 @@ def placement_family(
         ]
         for k, (a, b) in enumerate(offsets):
             p = centre + offset_m * (a * u + b * w) if k else centre
-            name = f"fam_x{x:+.2f}_o{k}"
+            name = f"fam_x{x * 1000:+04.0f}mm_o{k}".replace("+", "p").replace("-", "m")
             out.append(
                 CalibrationPlacement(name, tuple(round(float(c), 6) for c in p), True, False)
             )

@@ -23,7 +23,7 @@ from cobotgear_cli.config import ExperimentConfig, load_config
 from cobotgear_cli.experiment import execute, plan
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text
 
-FAMILY_XS = (-0.1, -0.05, 0.0, 0.05, 0.1)
+FAMILY_XS = (-0.05, -0.025, 0.0, 0.025, 0.05)
 
 
 def search_placements(cfg: ExperimentConfig) -> list[CalibrationPlacement]:
@@ -31,7 +31,7 @@ def search_placements(cfg: ExperimentConfig) -> list[CalibrationPlacement]:
         CalibrationPlacement(p.name, p.position, p.name == "in_path", True)
         for p in cfg.human.placements
     ]
-    return paper + placement_family(cfg.task.start, cfg.task.goal, xs=FAMILY_XS, directions=4)
+    return paper + placement_family(cfg.task.start, cfg.task.goal, xs=FAMILY_XS, directions=8)
 
 
 def _pybullet_check(cfg: ExperimentConfig, gains: dict, placements, out: Path, workers: int):

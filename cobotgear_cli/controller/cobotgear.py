@@ -24,12 +24,13 @@ def usable_hand(hand: HandEstimate | None, t_s: float, timeout_s: float) -> Vec3
     """The hand position if the estimate is valid, finite and fresh, else None."""
     if hand is None or not hand.valid:
         return None
-    p = hand.position_in_base
-    if len(p) != 3 or not finite(p):
-        return None
     if not math.isfinite(hand.stamp_s) or t_s - hand.stamp_s > timeout_s:
         return None
-    return v3(p)
+    try:
+        p = v3(hand.position_in_base)
+    except (TypeError, ValueError, IndexError):
+        return None
+    return p if finite(p) else None
 
 
 class CobotGearController:
@@ -49,6 +50,7 @@ class CobotGearController:
         )
         self._last_v: Vec3 = ZERO
         self._base_ref: Vec3 | None = None
+        self._speed_limits = tuple(limits.speed_radps.tolist())
 
     def reset(self) -> None:
         self.selector.reset()
@@ -109,7 +111,10 @@ class CobotGearController:
             dist_goal = norm(error)
             n_rg = scale(error, -1.0 / dist_goal) if dist_goal > 1e-9 else ZERO
             imminent = mode is Mode.AVOID_TYPE1
-            toward_base = scale(tcp, -1.0)  # -x_R
+            if p.base_reference == "axis":  # toward the base's vertical axis
+                toward_base = (-tcp[0], -tcp[1], 0.0)
+            else:  # toward the base origin, -x_R as printed
+                toward_base = (-tcp[0], -tcp[1], -tcp[2])
             if p.c_rule == "latched":
                 if self._base_ref is None and imminent:
                     self._base_ref = toward_base
@@ -128,7 +133,7 @@ class CobotGearController:
         cmd = map_to_joints(
             robot.jacobian_in_base,
             (*v, *omega),
-            self.limits.speed_radps,
+            self._speed_limits,
             p.dls_lambda_max,
             p.dls_w0,
             robot.manipulability,

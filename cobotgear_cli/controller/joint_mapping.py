@@ -20,6 +20,24 @@ from cobotgear_cli.controller.vec3 import Vec3, norm
 
 _DIAG = np.diag_indices(6)
 
+try:  # NumPy's LAPACK gufunc without the Python wrapper: about 4x faster on a 6x6 system
+    from numpy.linalg import _umath_linalg
+
+    _solve1 = _umath_linalg.solve1
+except (ImportError, AttributeError):  # pragma: no cover - other NumPy layouts
+    _solve1 = None
+
+
+def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Solve a x = b (6x6); a singular or non-finite system gives non-finite x, no warning."""
+    if _solve1 is None:  # pragma: no cover
+        try:
+            return np.linalg.solve(a, b)
+        except np.linalg.LinAlgError:
+            return np.full(len(b), np.nan)
+    with np.errstate(all="ignore"):
+        return _solve1(a, b)
+
 
 class JointCommand(NamedTuple):
     """Joint speeds (rad/s) with the damping and the uniform scale that produced them."""
@@ -57,10 +75,10 @@ def damping(manipulability: float, lambda_max: float, w0: float) -> float:
 def damped_least_squares(jacobian: np.ndarray, twist: np.ndarray, lam2: float) -> np.ndarray:
     """qdot = J^T (J J^T + lambda^2 I)^-1 twist; with lambda = 0 it is J^-1 twist."""
     if lam2 == 0.0:
-        return np.linalg.solve(jacobian, twist)
+        return solve(jacobian, twist)
     jjt = jacobian @ jacobian.T
     jjt[_DIAG] += lam2
-    return jacobian.T @ np.linalg.solve(jjt, twist)
+    return jacobian.T @ solve(jjt, twist)
 
 
 def uniform_speed_scale(dq_radps: Sequence[float], limits_radps: Sequence[float]) -> float:
@@ -75,7 +93,7 @@ _FAILED = float("nan")
 def map_to_joints(
     jacobian: np.ndarray,
     twist: Sequence[float],
-    limits_radps: np.ndarray,
+    limits_radps: Sequence[float],
     lambda_max: float,
     w0: float,
     manipulability: float,
@@ -93,7 +111,7 @@ def map_to_joints(
     # A non-finite J or twist shows up here as a non-finite dq: command zero.
     if not all(map(math.isfinite, dq)):
         return JointCommand(np.zeros(6), lam2, 0.0, w)
-    lim = limits_radps.tolist()
+    lim = limits_radps.tolist() if hasattr(limits_radps, "tolist") else limits_radps
     s = uniform_speed_scale(dq, lim)
     # Rounding can leave |s dq_i| a hair above its limit: clip as the last word.
     out = [min(max(d * s, -li), li) for d, li in zip(dq, lim, strict=True)]

@@ -20,7 +20,7 @@ def v3(x: Sequence[float]) -> Vec3:
         return x  # type: ignore[return-value]
     if hasattr(x, "tolist"):
         a, b, c = x.tolist()  # type: ignore[attr-defined]
-        return (float(a), float(b), float(c))
+        return (a, b, c)
     return (float(x[0]), float(x[1]), float(x[2]))
 
 

@@ -132,10 +132,10 @@ def simulate(
     true_hand = hand.position_at(0.0)
     while step <= max_steps:
         t = step * dt
-        true_hand = hand.position_at(t)
         need_tick = step % n_tick == 0
         need_trace = step % n_trace == 0
         if need_tick or need_trace or world.free_drive:
+            true_hand = hand.position_at(t)
             q, dq = world.joint_state()
             kin = model.kinematics(q)
         if need_tick:

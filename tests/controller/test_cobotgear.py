@@ -121,3 +121,15 @@ def test_near_singular_configurations_stay_within_limits():
         out = c.step(make_state(q, np.zeros(6), (0.0, 0.8, 0.7)))
         assert np.all(np.isfinite(out.dq_radps))
         assert np.all(np.abs(out.dq_radps) <= LIMITS.speed_radps)
+
+
+def test_latched_base_reference_is_kept_through_an_episode():
+    p = ControllerParams(c_rule="latched")
+    c = CobotGearController(p, LIMITS)
+    tcp = MODEL.kinematics(Q0).tcp_in_base
+    c.step(make_state(Q0, np.zeros(6), tcp + np.array([0.12, 0.0, 0.0])))
+    ref = c._base_ref
+    assert ref is not None and np.allclose(ref, -tcp)
+    # leaving the zone forgets it
+    c.step(make_state(Q0, np.zeros(6), tcp + np.array([0.0, -1.0, 0.0])))
+    assert c._base_ref is None
