@@ -83,11 +83,10 @@ def draw_xy_paths(results_dir: Path, hand_radius_m: float | None = None) -> list
     if radius is None:
         radius = float(summary["hand_radius_m"].iloc[0]) if "hand_radius_m" in summary else 0.04
     scenarios = list(dict.fromkeys(summary["scenario"]))
-    fig, axes = plt.subplots(
-        len(scenarios), 1, figsize=(7.0, 3.2 * len(scenarios)), squeeze=False, sharex=True
-    )
+    n_sc = len(scenarios)
+    fig, axes = plt.subplots(1, n_sc, figsize=(5.2 * n_sc + 1.8, 4.3), squeeze=False)
     cmap = plt.get_cmap("viridis")
-    for ax, sc in zip(axes[:, 0], scenarios, strict=True):
+    for ax, sc in zip(axes[0, :], scenarios, strict=True):
         rows = summary[summary["scenario"] == sc].sort_values(col)
         n = len(rows)
         hand = (float(rows["hand_x"].iloc[0]), float(rows["hand_y"].iloc[0]))
@@ -114,11 +113,24 @@ def draw_xy_paths(results_dir: Path, hand_radius_m: float | None = None) -> list
         tr0 = traces[rows["run_id"].iloc[0]]
         ax.plot(tr0["tcp_x"].iloc[0], tr0["tcp_y"].iloc[0], "ks", ms=6, label="start")
         ax.plot(tr0["goal_x"].iloc[0], tr0["goal_y"].iloc[0], "k*", ms=10, label="goal")
-        ax.set_aspect("equal", adjustable="datalim")
+        xs = [tr0["goal_x"].iloc[0], hand[0] - radius, hand[0] + radius]
+        ys = [tr0["goal_y"].iloc[0], hand[1] - radius, hand[1] + radius]
+        for rid in rows["run_id"]:
+            xs += [traces[rid]["tcp_x"].min(), traces[rid]["tcp_x"].max()]
+            ys += [traces[rid]["tcp_y"].min(), traces[rid]["tcp_y"].max()]
+        zone = float(rows["d_at_m"].max())
+        xs += [hand[0] - zone, hand[0] + zone]
+        ys += [hand[1] - zone, hand[1] + zone]
+        pad = 0.03
+        ax.set_xlim(min(xs) - pad, max(xs) + pad)
+        ax.set_ylim(min(ys) - pad, max(ys) + pad)
+        ax.set_aspect("equal", adjustable="box")
         ax.set_ylabel("y (m, base frame)")
+        ax.set_xlabel("x (m, base frame)")
         ax.set_title(f"{sc}: hand at ({hand[0]:.2f}, {hand[1]:.2f}) m", fontsize=9)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
-    axes[-1, 0].set_xlabel("x (m, base frame)")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=8, loc="center right")
+    fig.subplots_adjust(right=0.82)
     fig.suptitle(f"{title} (XY plane, drawn by cobotgear from {results_dir.name}/)", fontsize=10)
     return _save(fig, results_dir / "figures", FIGURE_NAMES.get(sweep, "xy_paths"))

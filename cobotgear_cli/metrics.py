@@ -61,8 +61,10 @@ def _duration(outcome: RunOutcome) -> float:
     cfg = outcome.spec.config
     tr = outcome.trace
     t = arrival_time(
-        tr["t"].to_numpy(), tr[["tcp_x", "tcp_y", "tcp_z"]].to_numpy(),
-        np.array(cfg.task.goal), cfg.task.goal_tolerance_m,
+        tr["t"].to_numpy(),
+        tr[["tcp_x", "tcp_y", "tcp_z"]].to_numpy(),
+        np.array(cfg.task.goal),
+        cfg.task.goal_tolerance_m,
     )
     return round(t, 6) if t == t else outcome.duration_s
 

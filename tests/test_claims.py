@@ -20,8 +20,9 @@ def _random_placements(n: int, seed: int) -> list[dict]:
         direction = rng.normal(size=2)
         r = 0.03 * np.sqrt(rng.uniform())  # uniform in the 3 cm disc normal to the path
         dy, dz = r * direction / np.linalg.norm(direction)
-        out.append({"name": f"rand{i}", "position": [round(x, 4), round(0.8 + dy, 4),
-                                                      round(0.7 + dz, 4)]})
+        out.append(
+            {"name": f"rand{i}", "position": [round(x, 4), round(0.8 + dy, 4), round(0.7 + dz, 4)]}
+        )
     return out
 
 

@@ -53,8 +53,14 @@ def run_calibration(candidates: int, seed: int, out: Path, workers: int) -> None
     cfg = load_config("point-to-point")
     placements = search_placements(cfg)
     ranked = random_search(
-        cfg.controller, placements, cfg.task.start, cfg.task.goal, candidates, seed,
-        workers, cfg.sim.control_period_s,
+        cfg.controller,
+        placements,
+        cfg.task.start,
+        cfg.task.goal,
+        candidates,
+        seed,
+        workers,
+        cfg.sim.control_period_s,
     )
     rows = [{"failures": c.failures, "penalty": c.score, **c.gains} for c in ranked]
     atomic_write_csv(out / "candidates.csv", pd.DataFrame(rows))
@@ -62,15 +68,29 @@ def run_calibration(candidates: int, seed: int, out: Path, workers: int) -> None
     claims = _pybullet_check(cfg, best.gains, placements, out / "pybullet", workers)
     atomic_write_csv(
         out / "pybullet.csv",
-        pd.DataFrame([{"claim": c.claim, "placement": c.scenario, "holds": c.holds,
-                       "measured": c.measured} for c in claims]),
+        pd.DataFrame(
+            [
+                {
+                    "claim": c.claim,
+                    "placement": c.scenario,
+                    "holds": c.holds,
+                    "measured": c.measured,
+                }
+                for c in claims
+            ]
+        ),
     )
     record = {
-        "search": {"candidates": candidates, "refined": candidates // 2, "seed": seed,
-                   "placements": len(placements), "surrogate_failures": best.failures,
-                   "pybullet_failures": sum(not c.holds for c in claims),
-                   "claims_checked": len(claims),
-                   "wall_s": round(time.perf_counter() - t0, 1)},
+        "search": {
+            "candidates": candidates,
+            "refined": candidates // 2,
+            "seed": seed,
+            "placements": len(placements),
+            "surrogate_failures": best.failures,
+            "pybullet_failures": sum(not c.holds for c in claims),
+            "claims_checked": len(claims),
+            "wall_s": round(time.perf_counter() - t0, 1),
+        },
         "controller": best.gains,
     }
     atomic_write_text(out / "best.toml", tomli_w.dumps(record))

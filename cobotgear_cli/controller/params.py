@@ -18,6 +18,7 @@ VelocitySource = Literal["measured", "commanded"]
 AngleVelocity = Literal["measured", "commanded", "nominal"]
 CRule = Literal["per_tick", "latched"]
 BaseReference = Literal["origin", "axis"]
+RotationPlane = Literal["printed", "horizontal"]
 
 
 class ControllerParams(BaseModel):
@@ -69,6 +70,11 @@ class ControllerParams(BaseModel):
         "axis",
         description="where 'toward the robot base' points: the base origin (-x_R) or the "
         "base's vertical axis (-x_R with its z component removed)",
+    )
+    rotation_plane: RotationPlane = Field(
+        "horizontal",
+        description="directions of F_rep2/F_rep3: as printed (eqs. 5-9), or horizontal "
+        "(perpendicular to n_RO and to the base z axis), circling the hand in XY",
     )
     c_rule: CRule = Field(
         "latched",

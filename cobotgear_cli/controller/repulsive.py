@@ -79,6 +79,21 @@ def rotational_direction(
     return RotationalTerm(scale(n_b, c), c, False)
 
 
+def horizontal_direction(n_ro: Sequence[float], toward_base: Sequence[float]) -> RotationalTerm:
+    """The ``rotation_plane = "horizontal"`` reading: the unit vector perpendicular to both
+    n_RO and the base z axis (a rotation about the vertical through the obstacle), its sign
+    chosen by the same c rule. Degenerates to the printed fallback when n_RO is vertical.
+    """
+    n = v3(n_ro)
+    h = cross(n, _BASE_Z)
+    length = norm(h)
+    if length < 1e-6:
+        return RotationalTerm(toward_base_perpendicular(n, toward_base), 1.0, True)
+    h = scale(h, 1.0 / length)
+    c = 1.0 if dot(h, v3(toward_base)) > 0.0 else -1.0
+    return RotationalTerm(scale(h, c), c, False)
+
+
 class RepulsiveForce(NamedTuple):
     """F_rep (eq. 11 for type 1, eq. 14 for type 2) and its parts."""
 
@@ -108,8 +123,11 @@ def repulsive_force(
         return RepulsiveForce(f1, f1, ZERO, ZERO, False)
     r = clamp_rho(rho_m, params)
     inv_r2 = 1.0 / (r * r)
-    t2 = rotational_direction(v_dir, n_ro, toward_base)
-    t3 = rotational_direction(n_rg, n_ro, toward_base)
+    if params.rotation_plane == "horizontal":
+        t2 = t3 = horizontal_direction(n_ro, toward_base)
+    else:
+        t2 = rotational_direction(v_dir, n_ro, toward_base)
+        t3 = rotational_direction(n_rg, n_ro, toward_base)
     f2 = scale(t2.direction, params.k_ca2 * inv_r2)  # eq. (7)
     f3 = scale(t3.direction, params.k_ca3 * inv_r2)  # eq. (10)
     return RepulsiveForce(add(add(f1, f2), f3), f1, f2, f3, t2.degenerate or t3.degenerate)

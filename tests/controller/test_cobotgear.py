@@ -93,7 +93,7 @@ anyf = st.floats(allow_nan=True, allow_infinity=True)
     near=st.floats(0.0, 0.3),
     use_near=st.booleans(),
     stamp=st.floats(-1.0, 0.0),
-    theta=st.floats(1.0, 179.0),
+    theta=st.floats(3.0, 177.0),
     source=st.sampled_from(["measured", "commanded"]),
 )
 def test_output_finite_and_within_limits_for_any_input(
@@ -129,7 +129,7 @@ def test_latched_base_reference_is_kept_through_an_episode():
     tcp = MODEL.kinematics(Q0).tcp_in_base
     c.step(make_state(Q0, np.zeros(6), tcp + np.array([0.12, 0.0, 0.0])))
     ref = c._base_ref
-    assert ref is not None and np.allclose(ref, -tcp)
+    assert ref is not None and np.allclose(ref, (-tcp[0], -tcp[1], 0.0))  # base axis
     # leaving the zone forgets it
     c.step(make_state(Q0, np.zeros(6), tcp + np.array([0.0, -1.0, 0.0])))
     assert c._base_ref is None

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from cobotgear_cli.controller import ControllerParams
 from cobotgear_cli.controller.position import position_error, position_velocity
 
-P = ControllerParams(k_pc1=0.2, k_pc2=10.0, v_max=0.2)
+P = ControllerParams(k_pc1=0.2, k_pc2=10.0, v_max=0.2, tanh_form="elementwise")
 
 
 def test_error_is_tcp_minus_goal():
