@@ -124,7 +124,8 @@ def bench_controller(repeats: int) -> tuple[float, float]:
 
 
 def bench_loop() -> tuple[float, float]:
-    """Per physics step: the full loop of a paper run, and a bare replay of the same joint
+    """Per physics step: the full loop of a paper run (controller ticks, tracing, contact
+    and clearance queries; set-up and IK excluded), and a bare replay of the same joint
     commands (same robot, scene and motion) with nothing but the motor calls and steps."""
     from cobotgear_cli.config import load_config
     from cobotgear_cli.sim.runner import RunSpec, _world, simulate
@@ -134,12 +135,10 @@ def bench_loop() -> tuple[float, float]:
     simulate(spec)  # warm caches
     n_tick = cfg.sim.steps_per_tick
     loops, bares = [], []
-    for _ in range(3):
-        t0 = time.perf_counter()
+    for _ in range(7):
         out = simulate(spec)
-        wall = time.perf_counter() - t0
-        steps = max(1, round(out.duration_s * cfg.sim.physics_hz))
-        loops.append(wall / steps * 1e6)
+        steps = max(1, out.physics_steps)
+        loops.append(out.loop_wall_s / steps * 1e6)
         world = _world(
             cfg.sim.physics_hz, cfg.robot.pedestal_height_m, cfg.sim.free_drive_damping_nms
         )

@@ -66,8 +66,15 @@ class SimConfig(_Model):
 
     physics_hz: float = Field(240.0, ge=60.0, le=2000.0)
     control_period_s: float = Field(0.1, gt=0.0, le=1.0, description="paper: T = 100 ms")
-    trace_period_s: float = Field(0.025, gt=0.0, le=1.0)
+    trace_period_s: float = Field(0.05, gt=0.0, le=1.0)
     free_drive_damping_nms: float = Field(2.0, ge=0.0, le=100.0)
+    contact_check_margin_m: float = Field(
+        0.05,
+        ge=0.0,
+        le=1.0,
+        description="hand-robot contacts are queried every physics step while the last "
+        "clearance sample is below this (exact for relative speeds < margin / trace period)",
+    )
 
     @model_validator(mode="after")
     def _rates(self) -> SimConfig:

@@ -9,6 +9,7 @@ gravity-compensation torques every physics step, plus an optional external TCP f
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
@@ -65,6 +66,8 @@ class RunOutcome:
     duration_s: float
     final_error_m: float
     tcp_offset: tuple[float, float, float]
+    physics_steps: int = 0
+    loop_wall_s: float = 0.0
 
 
 @lru_cache(maxsize=4)
@@ -130,6 +133,8 @@ def simulate(
     step = 0
     t = 0.0
     true_hand = hand.position_at(0.0)
+    check_contacts = True
+    loop_start = time.perf_counter()
     while step <= max_steps:
         t = step * dt
         need_tick = step % n_tick == 0
@@ -174,6 +179,9 @@ def simulate(
                 world.command_velocity(out.dq_radps)
         if need_trace:
             tcp = kin.tcp_in_base
+            clearance = world.clearance_m()
+            # Contact is only possible within the next trace period if the hand is this close
+            check_contacts = clearance < sim.contact_check_margin_m
             rows.append(
                 [
                     round(t, 9),
@@ -185,8 +193,8 @@ def simulate(
                     *true_hand,
                     *meas,
                     float(np.linalg.norm(true_hand - tcp)),
-                    world.clearance_m(),
-                    int(world.hand_in_contact()),
+                    clearance,
+                    int(check_contacts and world.hand_in_contact()),
                     *out_v,
                     weight,
                 ]
@@ -198,10 +206,11 @@ def simulate(
             if push is not None:
                 world.apply_tcp_force(push(t, kin.tcp_in_base, true_hand), kin.tcp_in_base)
         world.step()
-        if world.hand_in_contact():
+        if check_contacts and world.hand_in_contact():
             contact_steps += 1
         step += 1
 
+    loop_wall_s = time.perf_counter() - loop_start
     q, _ = world.joint_state()
     final_err = float(np.linalg.norm(model.kinematics(q).tcp_in_base - goal))
     trace = pd.DataFrame(rows, columns=TRACE_COLUMNS)
@@ -215,4 +224,6 @@ def simulate(
         duration_s=round(t, 9),
         final_error_m=final_err,
         tcp_offset=tuple(cfg.robot.tool_offset),
+        physics_steps=step,
+        loop_wall_s=loop_wall_s,
     )

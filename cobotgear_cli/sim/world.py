@@ -16,6 +16,9 @@ import pybullet as pb
 from cobotgear_cli.robot.model import JOINT_NAMES
 from cobotgear_cli.robot.urdf import share_dir, ur10_urdf
 
+#: Clearances beyond this are reported as this value (m).
+CLEARANCE_CAP_M = 0.25
+
 _RZ_PI = np.array([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
 
 
@@ -179,12 +182,16 @@ class World:
     def hand_in_contact(self) -> bool:
         return bool(pb.getContactPoints(self.robot, self.hand, physicsClientId=self.client))
 
-    def clearance_m(self, max_distance_m: float = 2.0) -> float:
-        """Closest robot-link surface to hand surface (m, negative in penetration)."""
+    def clearance_m(self, max_distance_m: float = CLEARANCE_CAP_M) -> float:
+        """Closest robot-link surface to hand surface (m, negative in penetration).
+
+        Queried up to ``max_distance_m`` (PyBullet skips farther links in its broadphase,
+        which keeps the query cheap); beyond it the cap itself is returned.
+        """
         pts = pb.getClosestPoints(
             self.robot, self.hand, max_distance_m, physicsClientId=self.client
         )
-        return min((pt[8] for pt in pts), default=math.inf)
+        return min((pt[8] for pt in pts), default=max_distance_m)
 
     def tcp_from_bullet(self) -> np.ndarray:
         """tool0 origin from PyBullet's own forward kinematics (base frame), for checks."""
