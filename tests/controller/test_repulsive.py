@@ -82,7 +82,9 @@ def test_rotational_forces_perpendicular_and_toward_base(aux, n, tcp):
     assert abs(float(d @ n_ro)) < 1e-6
     # c1/c2 rule: the force lies in the half-space toward the base (angle to -x_R < 90 deg)
     # unless it is exactly perpendicular to -x_R, which the rule sends to c = -1.
-    assert float(d @ -np.asarray(tcp)) >= -1e-9 * np.linalg.norm(tcp)
+    # (when -x_R is itself parallel to n_RO every perpendicular is orthogonal to it: the
+    # dot product is zero up to the fallback threshold of 1e-6)
+    assert float(d @ -np.asarray(tcp)) >= -1e-6 * np.linalg.norm(tcp)
 
 
 def test_type2_is_f_rep1_only_and_type1_sums_three():
