@@ -3,7 +3,8 @@
 1. Random search plus local refinement on the kinematic surrogate (fast), scored by the
    claims C1-C4 on the paper's placements and a family of placements within 3 cm of the
    start-goal segment.
-2. The best candidates are re-checked in PyBullet on the same placements.
+2. The five best candidates are re-checked in PyBullet on the same placements; the one
+   with the fewest failed claims there wins.
 3. Everything is written to OUT: ``candidates.csv`` (every candidate and its score),
    ``best.toml`` (the winner, ready to paste into ``[controller]``), ``pybullet.csv``.
 """
@@ -24,6 +25,20 @@ from cobotgear_cli.experiment import execute, plan
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text
 
 FAMILY_XS = (-0.05, -0.025, 0.0, 0.025, 0.05)
+#: How many surrogate winners are re-checked in PyBullet.
+PYBULLET_TOP = 5
+#: The keys the search varies (the rest of [controller] stays as configured).
+SEARCHED = (
+    "type_hysteresis_deg",
+    "k_ca1",
+    "k_ca2",
+    "k_ca3",
+    "k_pc2",
+    "blend_length_m",
+    "blend",
+    "tau_per_m",
+    "tanh_form",
+)
 
 
 def search_placements(cfg: ExperimentConfig) -> list[CalibrationPlacement]:
@@ -64,8 +79,13 @@ def run_calibration(candidates: int, seed: int, out: Path, workers: int) -> None
     )
     rows = [{"failures": c.failures, "penalty": c.score, **c.gains} for c in ranked]
     atomic_write_csv(out / "candidates.csv", pd.DataFrame(rows))
-    best = ranked[0]
-    claims = _pybullet_check(cfg, best.gains, placements, out / "pybullet", workers)
+    # The surrogate has no links and an ideal arm: re-check the best few in PyBullet and
+    # keep the one with the fewest failed claims there (ties: the surrogate's order).
+    checked = []
+    for i, cand in enumerate(ranked[:PYBULLET_TOP]):
+        claims = _pybullet_check(cfg, cand.gains, placements, out / f"pybullet{i}", workers)
+        checked.append((sum(not c.holds for c in claims), i, cand, claims))
+    _, _, best, claims = min(checked, key=lambda x: (x[0], x[1]))
     atomic_write_csv(
         out / "pybullet.csv",
         pd.DataFrame(
@@ -81,6 +101,7 @@ def run_calibration(candidates: int, seed: int, out: Path, workers: int) -> None
         ),
     )
     record = {
+        "command": f"cobotgear calibrate --candidates {candidates} --seed {seed}",
         "search": {
             "candidates": candidates,
             "refined": candidates // 2,

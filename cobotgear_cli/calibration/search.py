@@ -129,10 +129,12 @@ def random_search(
     seed: int,
     workers: int = 2,
     period_s: float = 0.1,
+    starts: tuple[dict[str, float | str], ...] = (),
 ) -> list[Candidate]:
-    """Random search (n candidates), then n // 2 perturbations of the 5 best."""
+    """Random search (n candidates plus ``starts``), then n // 2 perturbations of the 5 best."""
     rng = np.random.default_rng(seed)
-    jobs = [(base, sample_gains(rng), placements, start, goal, period_s) for _ in range(n)]
+    gains = [*starts, *(sample_gains(rng) for _ in range(n))]
+    jobs = [(base, g, placements, start, goal, period_s) for g in gains]
     with ProcessPoolExecutor(workers) as ex:
         cands = sorted(ex.map(_job, jobs, chunksize=4), key=lambda c: (c.failures, c.score))
         best = cands[:5]
