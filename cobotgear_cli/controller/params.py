@@ -36,23 +36,23 @@ class ControllerParams(BaseModel):
     d_dct: float = Field(0.2, gt=0.0, le=2.0, description="free-drive deactivation d_DCT, m")
     theta_obs_deg: float = Field(45.0, gt=0.0, lt=180.0, description="obstacle angle, deg")
     type_hysteresis_deg: float = Field(
-        2.5, ge=0.0, lt=90.0, description="hysteresis of the type-1/type-2 test, deg (paper: 0)"
+        1.1, ge=0.0, lt=90.0, description="hysteresis of the type-1/type-2 test, deg (paper: 0)"
     )
     tau_per_m: float = Field(
         20.0, gt=0.0, le=1000.0, description="blend attenuation tau, 1/m (paper: 20 'cm^-1')"
     )
     blend_length_m: float = Field(
-        0.2706, gt=0.0, le=10.0, description="decay length of the exp_length blend, m"
+        0.2082, gt=0.0, le=10.0, description="decay length of the exp_length blend, m"
     )
     blend: BlendForm = Field(
         "exp_length", description="reading of the blend weight of eqs. (13) and (16)"
     )
     tanh_form: TanhForm = Field("norm", description="reading of tanh in eq. (2)")
     k_pc1: float = Field(0.2, gt=0.0, le=2.0, description="position gain k_PC1, m/s")
-    k_pc2: float = Field(26.88, gt=0.0, le=1000.0, description="position gain k_PC2, 1/m")
-    k_ca1: float = Field(5.04e-5, ge=0.0, le=1.0, description="radial gain k_CA1, m^3/s^2")
-    k_ca2: float = Field(0.07453, ge=0.0, le=1.0, description="rotational gain k_CA2, m^3/s^2")
-    k_ca3: float = Field(0.0318, ge=0.0, le=1.0, description="rotational gain k_CA3, m^3/s^2")
+    k_pc2: float = Field(23.26, gt=0.0, le=1000.0, description="position gain k_PC2, 1/m")
+    k_ca1: float = Field(1.182e-4, ge=0.0, le=1.0, description="radial gain k_CA1, m^3/s^2")
+    k_ca2: float = Field(0.09813, ge=0.0, le=1.0, description="rotational gain k_CA2, m^3/s^2")
+    k_ca3: float = Field(0.00193, ge=0.0, le=1.0, description="rotational gain k_CA3, m^3/s^2")
     k_rep: float = Field(1.0, gt=0.0, le=100.0, description="force-to-velocity k_rep = T/m, s")
     rho_min_m: float = Field(0.01, gt=0.0, le=0.5, description="floor of rho in 1/rho^2, m")
     v_rest_mps: float = Field(
