@@ -16,6 +16,7 @@ def test_controller_imports_no_simulator_or_cli():
 
 
 def test_python_dash_m_version():
-    r = subprocess.run([sys.executable, "-m", "cobotgear_cli", "--version"],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "cobotgear_cli", "--version"], capture_output=True, text=True
+    )
     assert r.returncode == 0 and r.stdout.startswith("cobotgear ")
