@@ -18,6 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.errors import ConfigError
+from cobotgear_cli.sim.tracker import TrackerConfig
 
 Vec3 = tuple[float, float, float]
 
@@ -41,15 +42,35 @@ class ExperimentMeta(_Model):
 
 
 class TaskConfig(_Model):
-    """Point-to-point task: start and goal of the TCP in the base frame (m)."""
+    """The TCP's task in the base frame (m): from ``start`` to ``goal`` (point-to-point), or
+    around ``waypoints`` for ``laps`` laps, returning to the first (the triangle task)."""
 
+    kind: str = Field("point_to_point", pattern="^(point_to_point|triangle|pick_and_place)$")
     start: Vec3 = (-0.3, 0.8, 0.7)
     goal: Vec3 = (0.3, 0.8, 0.7)
+    waypoints: tuple[Vec3, ...] = ()
+    laps: int = Field(1, ge=1, le=1000)
     goal_tolerance_m: float = Field(0.01, gt=0.0, le=0.2)
     settle_tolerance_m: float = Field(0.002, gt=0.0, le=0.2)
     timeout_s: float = Field(30.0, gt=0.0, le=3600.0)
 
     _v = field_validator("start", "goal")(_finite_vec)
+
+    @field_validator("waypoints")
+    @classmethod
+    def _wps(cls, v: tuple[Vec3, ...]) -> tuple[Vec3, ...]:
+        for w in v:
+            _finite_vec(w)
+        if v and len(v) < 2:
+            raise ValueError("give at least two waypoints")
+        return v
+
+    def goals(self) -> list[Vec3]:
+        """The sequence of goals the TCP visits, in order."""
+        if not self.waypoints:
+            return [self.goal]
+        lap = [*self.waypoints[1:], self.waypoints[0]]
+        return lap * self.laps
 
 
 class RobotConfig(_Model):
@@ -104,19 +125,59 @@ class Placement(_Model):
     _v = field_validator("position")(_finite_vec)
 
 
+class Reach(_Model):
+    """One scripted reach: from rest to ``target`` in ``duration_s``, dwell, and back."""
+
+    start_s: float = Field(ge=0.0, le=3600.0)
+    target: Vec3
+    duration_s: float = Field(gt=0.05, le=30.0)
+    dwell_s: float = Field(0.0, ge=0.0, le=600.0)
+
+    _v = field_validator("target")(_finite_vec)
+
+
+class RandomReaches(_Model):
+    """Reaches to uniform targets in a box, Poisson-spaced in time (from the run seed)."""
+
+    box_min: Vec3 = (-0.3, 0.6, 0.5)
+    box_max: Vec3 = (0.3, 0.9, 0.8)
+    mean_interval_s: float = Field(3.0, gt=0.0, le=600.0)
+    duration_min_s: float = Field(0.6, gt=0.05, le=30.0)
+    duration_max_s: float = Field(1.2, gt=0.05, le=30.0)
+    dwell_min_s: float = Field(0.5, ge=0.0, le=600.0)
+    dwell_max_s: float = Field(2.0, ge=0.0, le=600.0)
+    horizon_s: float = Field(120.0, gt=0.0, le=3600.0)
+
+
 class HumanConfig(_Model):
-    """The hand: a collision sphere at one of the placements."""
+    """The human: a hand sphere and a forearm capsule, and how the hand moves."""
 
     radius_m: float = Field(0.04, gt=0.0, le=0.3)
     position: Vec3 | None = Field(None, description="a single placement, scenario 'custom'")
     placements: tuple[Placement, ...] = ()
+    motion: str = Field("static", pattern="^(static|reaches|random|replay)$")
+    rest: Vec3 = Field((0.0, 1.25, 0.6), description="hand position between reaches, m")
+    reaches: tuple[Reach, ...] = ()
+    random: RandomReaches = RandomReaches()
+    replay_csv: str | None = None
+    max_speed_mps: float = Field(1.6, gt=0.0, le=10.0, description="peak hand speed allowed")
+    forearm: bool = True
+    forearm_radius_m: float = Field(0.035, gt=0.0, le=0.3)
+    elbow_offset: Vec3 = Field((0.0, 0.25, -0.1), description="elbow minus hand, m")
+    push_stiffness_npm: float = Field(400.0, ge=0.0, le=1e5)
+    push_range_m: float = Field(0.08, ge=0.0, le=1.0)
+    push_max_n: float = Field(40.0, ge=0.0, le=1000.0)
 
     @model_validator(mode="after")
     def _some(self) -> HumanConfig:
         if self.position is not None:
             _finite_vec(self.position)
-        if self.position is None and not self.placements:
+        if self.motion == "static" and self.position is None and not self.placements:
             raise ValueError("give human.position or at least one [[human.placements]]")
+        if self.motion == "reaches" and not self.reaches:
+            raise ValueError("human.motion = 'reaches' needs [[human.reaches]]")
+        if self.motion == "replay" and not self.replay_csv:
+            raise ValueError("human.motion = 'replay' needs human.replay_csv")
         names = [p.name for p in self.placements]
         if len(set(names)) != len(names):
             raise ValueError("human.placements names must be unique")
@@ -125,7 +186,9 @@ class HumanConfig(_Model):
     def scenarios(self) -> tuple[Placement, ...]:
         if self.position is not None:
             return (Placement(name="custom", position=self.position),)
-        return self.placements
+        if self.placements:
+            return self.placements
+        return (Placement(name=self.motion, position=self.rest),)
 
 
 class SweepSpec(_Model):
@@ -148,6 +211,7 @@ class ExperimentConfig(_Model):
     robot: RobotConfig = RobotConfig()
     sim: SimConfig = SimConfig()
     human: HumanConfig
+    tracker: TrackerConfig = TrackerConfig()
     sweeps: SweepsConfig = SweepsConfig()
 
     def to_toml(self) -> str:

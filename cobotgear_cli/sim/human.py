@@ -1,27 +1,217 @@
-"""The human: where the hand really is (ground truth), over time.
+"""The human: where the hand and the forearm really are (ground truth), over time.
 
-Issue 2 needs a static hand; moving hands plug in as other :class:`HandMotion` classes.
+Motion sources (``human.motion`` in the config):
+
+- ``static``: the hand stays at one position (the paper's section III placements);
+- ``reaches``: scripted minimum-jerk reaches (Flash & Hogan 1985) from a rest position to
+  targets and back, each with a dwell time;
+- ``random``: reaches to random targets at random times, reproducible from the seed;
+- ``replay``: a recorded trajectory from CSV (``t,x,y,z`` and optional
+  ``elbow_x,elbow_y,elbow_z``, base frame, m and s), linearly interpolated.
+
+The elbow (for the forearm capsule) is the hand plus a fixed offset in the base frame,
+unless the replay file gives it.
 """
 
 from __future__ import annotations
 
+import bisect
+import csv
+import math
 from dataclasses import dataclass
+from itertools import pairwise
+from pathlib import Path
 from typing import Protocol
 
 import numpy as np
 
+from cobotgear_cli.errors import InputFileError
+
+Vec3 = tuple[float, float, float]
+
 
 class HandMotion(Protocol):
-    """Ground-truth hand centre (m, base frame) as a function of time (s)."""
+    """Ground-truth hand centre and elbow (m, base frame) as functions of time (s)."""
 
     def position_at(self, t_s: float) -> np.ndarray: ...
 
+    def elbow_at(self, t_s: float) -> np.ndarray: ...
+
+    @property
+    def is_static(self) -> bool: ...
+
+
+def min_jerk(s: float) -> float:
+    """Normalized minimum-jerk profile 10 s^3 - 15 s^4 + 6 s^5 on s in [0, 1]."""
+    s = min(max(s, 0.0), 1.0)
+    return s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
+
+
+def min_jerk_peak_speed(distance_m: float, duration_s: float) -> float:
+    """Peak speed of a minimum-jerk reach: 1.875 D / T, at mid-time."""
+    return 1.875 * distance_m / duration_s
+
 
 @dataclass(frozen=True, slots=True)
-class StaticHand:
-    """A hand that stays at one position (the paper's section III placements)."""
+class Segment:
+    """One minimum-jerk move from ``p0`` to ``p1`` starting at ``t0_s`` for ``duration_s``."""
 
-    position_in_base: tuple[float, float, float]
+    t0_s: float
+    duration_s: float
+    p0: np.ndarray
+    p1: np.ndarray
+
+
+class _WithElbow:
+    elbow_offset: np.ndarray
+
+    def elbow_at(self, t_s: float) -> np.ndarray:
+        return self.position_at(t_s) + self.elbow_offset  # type: ignore[attr-defined]
+
+
+class StaticHand(_WithElbow):
+    """A hand that stays at one position."""
+
+    is_static = True
+
+    def __init__(self, position_in_base: Vec3, elbow_offset: Vec3 = (0.0, 0.25, -0.1)):
+        self._p = np.array(position_in_base, dtype=float)
+        self.elbow_offset = np.array(elbow_offset, dtype=float)
 
     def position_at(self, t_s: float) -> np.ndarray:
-        return np.array(self.position_in_base, dtype=float)
+        return self._p.copy()
+
+
+class SegmentMotion(_WithElbow):
+    """Piecewise minimum-jerk motion: rest at ``rest`` between the segments."""
+
+    is_static = False
+
+    def __init__(self, rest: Vec3, segments: list[Segment], elbow_offset: Vec3):
+        self.rest = np.array(rest, dtype=float)
+        self.segments = sorted(segments, key=lambda s: s.t0_s)
+        self._starts = [s.t0_s for s in self.segments]
+        self.elbow_offset = np.array(elbow_offset, dtype=float)
+
+    def position_at(self, t_s: float) -> np.ndarray:
+        i = bisect.bisect_right(self._starts, t_s) - 1
+        if i < 0:
+            return self.segments[0].p0.copy() if self.segments else self.rest.copy()
+        seg = self.segments[i]
+        s = (t_s - seg.t0_s) / seg.duration_s
+        return seg.p0 + (seg.p1 - seg.p0) * min_jerk(s)
+
+    def peak_speed(self) -> float:
+        return max(
+            (
+                min_jerk_peak_speed(float(np.linalg.norm(s.p1 - s.p0)), s.duration_s)
+                for s in self.segments
+            ),
+            default=0.0,
+        )
+
+
+def reach_segments(rest: Vec3, reaches: list[tuple[float, Vec3, float, float]]) -> list[Segment]:
+    """(start_s, target, duration_s, dwell_s) reaches: out to the target, dwell, back."""
+    r = np.array(rest, dtype=float)
+    segs: list[Segment] = []
+    for start, target, duration, dwell in sorted(reaches):
+        tgt = np.array(target, dtype=float)
+        segs.append(Segment(start, duration, r, tgt))
+        segs.append(Segment(start + duration + dwell, duration, tgt, r))
+    for a, b in pairwise(segs):
+        if b.t0_s < a.t0_s + a.duration_s - 1e-9:
+            raise ValueError(f"reaches overlap at t = {b.t0_s:g} s")
+    return segs
+
+
+def random_reaches(
+    seed: int,
+    rest: Vec3,
+    box_min: Vec3,
+    box_max: Vec3,
+    horizon_s: float,
+    mean_interval_s: float,
+    duration_s: tuple[float, float],
+    dwell_s: tuple[float, float],
+) -> list[tuple[float, Vec3, float, float]]:
+    """Reaches to uniform targets in a box, Poisson-spaced in time, from ``seed``."""
+    rng = np.random.default_rng(seed)
+    out: list[tuple[float, Vec3, float, float]] = []
+    t = float(rng.exponential(mean_interval_s))
+    while t < horizon_s:
+        target = tuple(float(v) for v in rng.uniform(box_min, box_max))
+        dur = float(rng.uniform(*duration_s))
+        dwell = float(rng.uniform(*dwell_s))
+        out.append((t, target, dur, dwell))  # type: ignore[arg-type]
+        t += 2.0 * dur + dwell + float(rng.exponential(mean_interval_s))
+    return out
+
+
+class ReplayMotion:
+    """A recorded trajectory, linearly interpolated (held before the first and after the
+    last sample)."""
+
+    is_static = False
+
+    def __init__(self, t_s: np.ndarray, hand: np.ndarray, elbow: np.ndarray):
+        self.t = t_s
+        self.hand = hand
+        self.elbow = elbow
+
+    def _interp(self, arr: np.ndarray, t_s: float) -> np.ndarray:
+        return np.array([np.interp(t_s, self.t, arr[:, k]) for k in range(3)])
+
+    def position_at(self, t_s: float) -> np.ndarray:
+        return self._interp(self.hand, t_s)
+
+    def elbow_at(self, t_s: float) -> np.ndarray:
+        return self._interp(self.elbow, t_s)
+
+
+REPLAY_REQUIRED = ("t", "x", "y", "z")
+REPLAY_ELBOW = ("elbow_x", "elbow_y", "elbow_z")
+
+
+def load_replay(path: Path, elbow_offset: Vec3 = (0.0, 0.25, -0.1)) -> ReplayMotion:
+    """Parse a replay CSV; InputFileError names the file and the line of any problem."""
+    if not path.is_file():
+        raise InputFileError(f"{path}: replay file not found")
+    try:
+        with path.open(newline="", encoding="utf-8") as fh:
+            reader = csv.reader(fh)
+            try:
+                header = [h.strip() for h in next(reader)]
+            except StopIteration:
+                raise InputFileError(f"{path}: empty file (expected a header t,x,y,z)") from None
+            missing = [c for c in REPLAY_REQUIRED if c not in header]
+            if missing:
+                raise InputFileError(f"{path}:1: missing column(s) {', '.join(missing)}")
+            has_elbow = all(c in header for c in REPLAY_ELBOW)
+            cols = list(REPLAY_REQUIRED) + (list(REPLAY_ELBOW) if has_elbow else [])
+            idx = [header.index(c) for c in cols]
+            rows: list[list[float]] = []
+            for line_no, row in enumerate(reader, start=2):
+                if not row or all(not c.strip() for c in row):
+                    continue
+                if len(row) != len(header):
+                    raise InputFileError(
+                        f"{path}:{line_no}: expected {len(header)} fields, got {len(row)}"
+                    )
+                try:
+                    vals = [float(row[i]) for i in idx]
+                except ValueError:
+                    raise InputFileError(f"{path}:{line_no}: not a number in {row}") from None
+                if not all(math.isfinite(v) for v in vals):
+                    raise InputFileError(f"{path}:{line_no}: non-finite value in {row}")
+                if rows and vals[0] <= rows[-1][0]:
+                    raise InputFileError(f"{path}:{line_no}: time {vals[0]} s does not increase")
+                rows.append(vals)
+    except UnicodeDecodeError:
+        raise InputFileError(f"{path}: not a UTF-8 text file") from None
+    if len(rows) < 2:
+        raise InputFileError(f"{path}: needs at least two samples")
+    a = np.array(rows)
+    hand = a[:, 1:4]
+    elbow = a[:, 4:7] if has_elbow else hand + np.array(elbow_offset)
+    return ReplayMotion(a[:, 0], hand, elbow)

@@ -13,6 +13,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -24,13 +25,24 @@ from cobotgear_cli.controller import (
     Mode,
     RobotState,
 )
+from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.robot.model import UR10Model
-from cobotgear_cli.sim.human import HandMotion, StaticHand
-from cobotgear_cli.sim.tracker import IdealTracker, Tracker
+from cobotgear_cli.sim.human import (
+    HandMotion,
+    SegmentMotion,
+    StaticHand,
+    load_replay,
+    random_reaches,
+    reach_segments,
+)
+from cobotgear_cli.sim.tracker import Tracker, make_tracker
 from cobotgear_cli.sim.world import World, WorldSpec
 
 #: External TCP force (N, base frame) as a function of (t_s, tcp_in_base, hand_in_base).
 PushFn = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
+
+#: Where the hand is parked for runs without the human (base frame, m): far behind the robot.
+FAR_AWAY_IN_BASE = (0.0, -3.0, 0.5)
 
 TRACE_COLUMNS = (
     ["t", "mode"]
@@ -68,6 +80,9 @@ class RunOutcome:
     tcp_offset: tuple[float, float, float]
     physics_steps: int = 0
     loop_wall_s: float = 0.0
+    goals_reached_s: tuple[float, ...] = ()
+    contact_events: int = 0
+    env_contact_events: int = 0
 
 
 @lru_cache(maxsize=4)
@@ -86,14 +101,65 @@ def _world(physics_hz: float, pedestal_height_m: float, damping: float) -> World
 def start_configuration(
     model: UR10Model, config: ExperimentConfig
 ) -> tuple[np.ndarray, np.ndarray]:
-    """IK for the start from the elbow-up seed; the goal is checked reachable with the same
-    (held) tool orientation. Returns (q0, held rotation). Raises UnreachableError."""
+    """IK for the start from the elbow-up seed; every goal is checked reachable with the
+    same (held) tool orientation. Returns (q0, held rotation). Raises UnreachableError."""
     start = np.array(config.task.start)
-    goal = np.array(config.task.goal)
     rot = model.tool_down_rotation(start)
     q0 = model.inverse_kinematics(start, rot, model.aimed_seed(start))
-    model.inverse_kinematics(goal, rot, q0)
+    for goal in dict.fromkeys(config.task.goals()):
+        model.inverse_kinematics(np.array(goal), rot, q0)
     return q0, rot
+
+
+def human_motion(cfg: ExperimentConfig, scenario: Placement, seed: int) -> HandMotion:
+    """The configured motion source (static placements use the scenario's position)."""
+    h = cfg.human
+    if h.motion == "static":
+        return StaticHand(scenario.position, h.elbow_offset)
+    if h.motion == "replay":
+        return load_replay(Path(h.replay_csv or ""), h.elbow_offset)
+    if h.motion == "reaches":
+        reaches = [(r.start_s, r.target, r.duration_s, r.dwell_s) for r in h.reaches]
+    else:
+        r = h.random
+        reaches = random_reaches(
+            seed,
+            h.rest,
+            r.box_min,
+            r.box_max,
+            r.horizon_s,
+            r.mean_interval_s,
+            (r.duration_min_s, r.duration_max_s),
+            (r.dwell_min_s, r.dwell_max_s),
+        )
+    try:
+        motion = SegmentMotion(h.rest, reach_segments(h.rest, reaches), h.elbow_offset)
+    except ValueError as exc:
+        raise ConfigError(f"human.reaches: {exc}") from None
+    peak = motion.peak_speed()
+    if peak > h.max_speed_mps + 1e-9:
+        raise ConfigError(
+            f"human.reaches: peak hand speed {peak:.2f} m/s exceeds human.max_speed_mps "
+            f"= {h.max_speed_mps} (minimum-jerk peak is 1.875 D/T)"
+        )
+    return motion
+
+
+def human_push(cfg: ExperimentConfig) -> PushFn:
+    """The hand's push on the TCP in free drive: a spring that acts when the hand is within
+    ``push_range_m`` of the TCP, directed from the hand to the TCP, capped at
+    ``push_max_n``."""
+    h = cfg.human
+    k, r0, fmax = h.push_stiffness_npm, h.push_range_m, h.push_max_n
+
+    def push(t_s: float, tcp: np.ndarray, hand: np.ndarray) -> np.ndarray:
+        d = tcp - hand
+        dist = float(np.linalg.norm(d))
+        if dist >= r0 or dist < 1e-9:
+            return np.zeros(3)
+        return d / dist * min(k * (r0 - dist), fmax)
+
+    return push
 
 
 def simulate(
@@ -101,30 +167,56 @@ def simulate(
     hand: HandMotion | None = None,
     tracker: Tracker | None = None,
     push: PushFn | None = None,
+    human_present: bool = True,
 ) -> RunOutcome:
-    """Run one experiment episode headless and return its trace."""
+    """Run one episode headless and return its trace.
+
+    ``human_present = False`` runs the same task with the human far away (the baseline).
+    """
     cfg = spec.config
     sim = cfg.sim
     model = robot_model(tuple(cfg.robot.tool_offset))
     world = _world(sim.physics_hz, cfg.robot.pedestal_height_m, sim.free_drive_damping_nms)
-    hand = hand or StaticHand(spec.scenario.position)
-    tracker = tracker or IdealTracker()
+    if hand is None:
+        hand = human_motion(cfg, spec.scenario, spec.seed)
+    if not human_present:
+        hand = StaticHand(FAR_AWAY_IN_BASE, cfg.human.elbow_offset)
+    if tracker is None:
+        tracker = make_tracker(cfg.tracker)
     tracker.reset(spec.seed)
+    if push is None:
+        push = human_push(cfg)
     q0, rot_goal = start_configuration(model, cfg)
     controller = CobotGearController(cfg.controller, model.limits)
     controller.reset()
-    world.reset(q0, hand.position_at(0.0), cfg.human.radius_m)
+    forearm_len = float(np.linalg.norm(cfg.human.elbow_offset))
+    forearm = (
+        (hand.elbow_at(0.0), cfg.human.forearm_radius_m, forearm_len) if cfg.human.forearm else None
+    )
+    world.reset(q0, hand.position_at(0.0), cfg.human.radius_m, forearm)
+    moving = not hand.is_static
 
-    goal = np.array(cfg.task.goal, dtype=float)
+    goals = [np.array(g, dtype=float) for g in cfg.task.goals()]
+    goal_index = 0
+    goal = goals[0]
     goal_vel = np.zeros(3)
     dt = 1.0 / sim.physics_hz
     n_tick, n_trace = sim.steps_per_tick, sim.steps_per_trace
     max_steps = math.ceil(cfg.task.timeout_s * sim.physics_hz)
     damping = sim.free_drive_damping_nms
+    # contacts are possible before the next clearance sample only if the hand is this close
+    margin = sim.contact_check_margin_m + (
+        cfg.human.max_speed_mps * sim.trace_period_s if moving else 0.0
+    )
     rows: list[list[object]] = []
     tick_modes: list[str] = []
     tick_commands: list[tuple[float, ...]] = []
+    goals_reached: list[float] = []
     contact_steps = 0
+    contact_events = 0
+    env_events = 0
+    in_contact = False
+    in_env = False
     mode = Mode.POSITION
     out_v = np.zeros(3)
     weight = 0.0
@@ -139,18 +231,28 @@ def simulate(
         t = step * dt
         need_tick = step % n_tick == 0
         need_trace = step % n_trace == 0
-        if need_tick or need_trace or world.free_drive:
+        if moving:
             true_hand = hand.position_at(t)
+            world.move_hand(true_hand)
+            if forearm is not None:
+                world.move_forearm(hand.elbow_at(t), true_hand)
+        if need_tick or need_trace or world.free_drive:
             q, dq = world.joint_state()
             kin = model.kinematics(q)
         if need_tick:
-            world.move_hand(true_hand)
-            est = tracker.measure(t, true_hand)
+            est = tracker.measure(t, hand)
             meas = est.position_in_base
             v_tcp = kin.jacobian_in_base[:3] @ dq
             err = float(np.linalg.norm(kin.tcp_in_base - goal))
-            if err < cfg.task.settle_tolerance_m and float(np.linalg.norm(v_tcp)) < 0.005:
-                reached = True
+            last = goal_index == len(goals) - 1
+            if last:
+                if err < cfg.task.settle_tolerance_m and float(np.linalg.norm(v_tcp)) < 0.005:
+                    goals_reached.append(t)
+                    reached = True
+            elif err < cfg.task.goal_tolerance_m:
+                goals_reached.append(t)
+                goal_index += 1
+                goal = goals[goal_index]
             state = ControlState(
                 t,
                 RobotState(
@@ -180,8 +282,7 @@ def simulate(
         if need_trace:
             tcp = kin.tcp_in_base
             clearance = world.clearance_m()
-            # Contact is only possible within the next trace period if the hand is this close
-            check_contacts = clearance < sim.contact_check_margin_m
+            check_contacts = clearance < margin
             rows.append(
                 [
                     round(t, 9),
@@ -203,16 +304,24 @@ def simulate(
             break
         if world.free_drive:
             world.apply_torques(model.gravity_torques(q) - damping * dq)
-            if push is not None:
-                world.apply_tcp_force(push(t, kin.tcp_in_base, true_hand), kin.tcp_in_base)
+            world.apply_tcp_force(push(t, kin.tcp_in_base, true_hand), kin.tcp_in_base)
         world.step()
-        if check_contacts and world.hand_in_contact():
-            contact_steps += 1
+        if check_contacts:
+            touching = world.hand_in_contact()
+            if touching:
+                contact_steps += 1
+                if not in_contact:
+                    contact_events += 1
+            in_contact = touching
+        if need_trace:
+            env = world.scene_in_contact()
+            if env and not in_env:
+                env_events += 1
+            in_env = env
         step += 1
-
     loop_wall_s = time.perf_counter() - loop_start
     q, _ = world.joint_state()
-    final_err = float(np.linalg.norm(model.kinematics(q).tcp_in_base - goal))
+    final_err = float(np.linalg.norm(model.kinematics(q).tcp_in_base - goals[-1]))
     trace = pd.DataFrame(rows, columns=TRACE_COLUMNS)
     return RunOutcome(
         spec=spec,
@@ -220,10 +329,13 @@ def simulate(
         tick_modes=tuple(tick_modes),
         tick_commands=tuple(tick_commands),
         contact_steps=contact_steps,
-        reached_goal=final_err < cfg.task.goal_tolerance_m,
+        reached_goal=reached or final_err < cfg.task.goal_tolerance_m,
         duration_s=round(t, 9),
         final_error_m=final_err,
         tcp_offset=tuple(cfg.robot.tool_offset),
         physics_steps=step,
         loop_wall_s=loop_wall_s,
+        goals_reached_s=tuple(goals_reached),
+        contact_events=contact_events,
+        env_contact_events=env_events,
     )

@@ -1,22 +1,39 @@
 """Trackers: what the controller sees of the hand. The metrics use the ground truth.
 
-This is the one seam through which the controller reads the hand; the HTC Vive and
-AntiLatency models plug in here as other :class:`Tracker` classes.
+This is the one seam through which the controller reads the hand. Every model samples
+the true hand at its own rate, delivers each sample ``latency_s`` later, and stamps it
+with the time it describes (so the controller's staleness check sees latency plus the
+sample age). Randomness is drawn per sample index from the run's seed, so a run is
+reproducible and does not depend on how often it is polled.
+
+- ``ideal``: the true hand, no delay;
+- ``htc_vive`` (outside-in lighthouse): ~22 ms end-to-end latency and large offset jumps
+  after brief tracking loss (Niehorster et al. 2017), mm-level jitter, and single-sample
+  glitches from reflective surfaces (the CobotGear paper);
+- ``antilatency`` (wearable camera + IMU): 2 ms latency (the CobotGear paper), a high
+  rate, and occlusion episodes during which the pose is dead-reckoned from the IMU with
+  a drift that grows quadratically (a constant accelerometer bias), snapping back when the
+  floor markers are seen again.
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 
 from cobotgear_cli.controller.state import HandEstimate
+from cobotgear_cli.sim.human import HandMotion
 
 
 class Tracker(Protocol):
+    name: str
+
     def reset(self, seed: int) -> None: ...
 
-    def measure(self, t_s: float, true_position_in_base: np.ndarray) -> HandEstimate: ...
+    def measure(self, t_s: float, motion: HandMotion) -> HandEstimate: ...
 
 
 class IdealTracker:
@@ -27,5 +44,205 @@ class IdealTracker:
     def reset(self, seed: int) -> None:
         return None
 
-    def measure(self, t_s: float, true_position_in_base: np.ndarray) -> HandEstimate:
-        return HandEstimate(np.array(true_position_in_base, dtype=float), t_s, True)
+    def measure(self, t_s: float, motion: HandMotion) -> HandEstimate:
+        return HandEstimate(motion.position_at(t_s), t_s, True)
+
+
+@dataclass(frozen=True, slots=True)
+class Episode:
+    """A time interval [start, end) with a per-episode vector (offset, or IMU bias)."""
+
+    start_s: float
+    end_s: float
+    vector: np.ndarray
+
+
+def poisson_episodes(
+    rng: np.random.Generator,
+    rate_per_s: float,
+    duration_s: tuple[float, float],
+    magnitude: tuple[float, float],
+    horizon_s: float,
+) -> list[Episode]:
+    """Non-overlapping episodes with exponential gaps, uniform durations and a vector of
+    uniform magnitude in a uniformly random direction."""
+    out: list[Episode] = []
+    if rate_per_s <= 0.0:
+        return out
+    t = float(rng.exponential(1.0 / rate_per_s))
+    while t < horizon_s:
+        dur = float(rng.uniform(*duration_s))
+        d = rng.normal(size=3)
+        d /= np.linalg.norm(d)
+        out.append(Episode(t, t + dur, d * float(rng.uniform(*magnitude))))
+        t += dur + float(rng.exponential(1.0 / rate_per_s))
+    return out
+
+
+def _active(episodes: list[Episode], t_s: float) -> Episode | None:
+    for e in episodes:
+        if e.start_s <= t_s < e.end_s:
+            return e
+        if e.start_s > t_s:
+            return None
+    return None
+
+
+class _Sampled:
+    """Sample clock, latency and per-sample noise shared by the real models."""
+
+    name = "sampled"
+    rate_hz: float
+    latency_s: float
+    noise_sd_m: np.ndarray
+    horizon_s = 3600.0
+
+    def reset(self, seed: int) -> None:
+        self._seed = seed
+        self._episodes(np.random.default_rng([seed, 0xE715]))
+
+    def _episodes(self, rng: np.random.Generator) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _sample_time(self, t_s: float) -> tuple[int, float]:
+        k = math.floor((t_s - self.latency_s) * self.rate_hz + 1e-9)
+        return k, k / self.rate_hz
+
+    def _noise(self, k: int) -> np.ndarray:
+        return np.random.default_rng([self._seed, k & 0x7FFFFFFF]).normal(size=3) * self.noise_sd_m
+
+    def measure(self, t_s: float, motion: HandMotion) -> HandEstimate:
+        k, ts = self._sample_time(t_s)
+        p = self._value(k, ts, motion) + self._noise(k)
+        return HandEstimate(p, ts, True)
+
+    def _value(self, k: int, ts: float, motion: HandMotion) -> np.ndarray:  # pragma: no cover
+        raise NotImplementedError
+
+
+class HtcViveTracker(_Sampled):
+    """Outside-in lighthouse tracker: latency, jitter, offset jumps and glitches."""
+
+    name = "htc_vive"
+
+    def __init__(self, p: HtcViveParams):
+        self.p = p
+        self.rate_hz = p.rate_hz
+        self.latency_s = p.latency_s
+        self.noise_sd_m = np.array([p.noise_sd_xy_m, p.noise_sd_xy_m, p.noise_sd_z_m])
+        self.reset(0)
+
+    def _episodes(self, rng: np.random.Generator) -> None:
+        p = self.p
+        self.jumps = poisson_episodes(
+            rng,
+            p.jump_rate_per_s,
+            (p.jump_duration_min_s, p.jump_duration_max_s),
+            (p.jump_min_m, p.jump_max_m),
+            self.horizon_s,
+        )
+        period = 1.0 / p.rate_hz
+        self.glitches = poisson_episodes(
+            rng,
+            p.glitch_rate_per_s,
+            (period, period),
+            (p.glitch_min_m, p.glitch_max_m),
+            self.horizon_s,
+        )
+
+    def _value(self, k: int, ts: float, motion: HandMotion) -> np.ndarray:
+        p = motion.position_at(ts)
+        for eps in (self.jumps, self.glitches):
+            e = _active(eps, ts)
+            if e is not None:
+                p = p + e.vector
+        return p
+
+
+class AntiLatencyTracker(_Sampled):
+    """Wearable camera + IMU: low latency; IMU dead reckoning with drift when occluded."""
+
+    name = "antilatency"
+
+    def __init__(self, p: AntiLatencyParams):
+        self.p = p
+        self.rate_hz = p.rate_hz
+        self.latency_s = p.latency_s
+        self.noise_sd_m = np.full(3, p.noise_sd_m)
+        self.reset(0)
+
+    def _episodes(self, rng: np.random.Generator) -> None:
+        p = self.p
+        # the "vector" of an occlusion episode is the accelerometer bias, m/s^2
+        self.occlusions = poisson_episodes(
+            rng,
+            p.occlusion_rate_per_s,
+            (p.occlusion_min_s, p.occlusion_max_s),
+            (0.5 * p.imu_bias_mps2, 1.5 * p.imu_bias_mps2),
+            self.horizon_s,
+        )
+
+    def occluded(self, t_s: float) -> bool:
+        return _active(self.occlusions, self._sample_time(t_s)[1]) is not None
+
+    def _value(self, k: int, ts: float, motion: HandMotion) -> np.ndarray:
+        p = motion.position_at(ts)
+        e = _active(self.occlusions, ts)
+        if e is None:
+            return p
+        dt = ts - e.start_s
+        return p + 0.5 * e.vector * dt * dt  # double-integrated bias: quadratic drift
+
+
+# Parameter models live here so that the tracker module is self-describing; config.py
+# composes them.
+from pydantic import BaseModel, ConfigDict, Field  # noqa: E402
+
+
+class _P(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class HtcViveParams(_P):
+    """Defaults and sources: docs/trackers.md."""
+
+    rate_hz: float = Field(90.0, gt=0.0, le=2000.0)
+    latency_s: float = Field(0.022, ge=0.0, le=1.0)
+    noise_sd_xy_m: float = Field(0.001, ge=0.0, le=0.1)
+    noise_sd_z_m: float = Field(0.0015, ge=0.0, le=0.1)
+    jump_rate_per_s: float = Field(0.02, ge=0.0, le=10.0)
+    jump_min_m: float = Field(0.02, ge=0.0, le=1.0)
+    jump_max_m: float = Field(0.06, ge=0.0, le=1.0)
+    jump_duration_min_s: float = Field(0.5, gt=0.0, le=60.0)
+    jump_duration_max_s: float = Field(2.0, gt=0.0, le=60.0)
+    glitch_rate_per_s: float = Field(0.05, ge=0.0, le=50.0)
+    glitch_min_m: float = Field(0.05, ge=0.0, le=2.0)
+    glitch_max_m: float = Field(0.3, ge=0.0, le=2.0)
+
+
+class AntiLatencyParams(_P):
+    """Defaults and sources: docs/trackers.md."""
+
+    rate_hz: float = Field(500.0, gt=0.0, le=5000.0)
+    latency_s: float = Field(0.002, ge=0.0, le=1.0)
+    noise_sd_m: float = Field(0.0003, ge=0.0, le=0.1)
+    occlusion_rate_per_s: float = Field(0.05, ge=0.0, le=10.0)
+    occlusion_min_s: float = Field(0.5, gt=0.0, le=60.0)
+    occlusion_max_s: float = Field(2.0, gt=0.0, le=60.0)
+    imu_bias_mps2: float = Field(0.05, ge=0.0, le=10.0)
+
+
+class TrackerConfig(_P):
+    """``[tracker]``: which model the controller sees the hand through, and its parameters."""
+
+    model: str = Field("ideal", pattern="^(ideal|htc_vive|antilatency)$")
+    htc_vive: HtcViveParams = HtcViveParams()
+    antilatency: AntiLatencyParams = AntiLatencyParams()
+
+
+def make_tracker(cfg: TrackerConfig) -> Tracker:
+    if cfg.model == "htc_vive":
+        return HtcViveTracker(cfg.htc_vive)
+    if cfg.model == "antilatency":
+        return AntiLatencyTracker(cfg.antilatency)
+    return IdealTracker()

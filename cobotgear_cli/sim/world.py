@@ -74,6 +74,10 @@ class World:
             )
         self.hand: int | None = None
         self._hand_at: tuple[float, ...] | None = None
+        self.forearm: int | None = None
+        self._forearm_key: tuple[float, float] | None = None
+        self._forearm_at: tuple[float, ...] | None = None
+        self.scene_bodies: list[int] = [self.floor, self.pedestal]
         self.hand_radius_m = float("nan")
         self.free_drive = False
 
@@ -89,8 +93,17 @@ class World:
         return _RZ_PI.T @ (np.asarray(p_world, dtype=float) - self._origin)
 
     # -- state -------------------------------------------------------------------------
-    def reset(self, q0: np.ndarray, hand_in_base: np.ndarray, hand_radius_m: float) -> None:
-        """Put the robot at rest at ``q0`` in velocity mode and the hand sphere in place."""
+    def reset(
+        self,
+        q0: np.ndarray,
+        hand_in_base: np.ndarray,
+        hand_radius_m: float,
+        forearm: tuple[np.ndarray, float, float] | None = None,
+    ) -> None:
+        """Put the robot at rest at ``q0`` in velocity mode and the human in place.
+
+        ``forearm`` is (elbow in base, capsule radius m, capsule length m), or None.
+        """
         c = self.client
         for j, qj in zip(self.joints, q0, strict=True):
             pb.resetJointState(self.robot, j, float(qj), 0.0, physicsClientId=c)
@@ -102,8 +115,48 @@ class World:
             self.hand_radius_m = hand_radius_m
         self._hand_at = None
         self.move_hand(hand_in_base)
+        if forearm is None:
+            if self.forearm is not None:
+                pb.removeBody(self.forearm, physicsClientId=c)
+                self.forearm = None
+                self._forearm_key = None
+        else:
+            elbow, radius, length = forearm
+            key = (round(radius, 9), round(length, 9))
+            if self.forearm is None or key != self._forearm_key:
+                if self.forearm is not None:
+                    pb.removeBody(self.forearm, physicsClientId=c)
+                shape = pb.createCollisionShape(
+                    pb.GEOM_CAPSULE, radius=radius, height=length, physicsClientId=c
+                )
+                self.forearm = pb.createMultiBody(0.0, shape, physicsClientId=c)
+                self._forearm_key = key
+            self._forearm_at = None
+            self.move_forearm(elbow, hand_in_base)
         self.free_drive = False
         self.command_velocity(np.zeros(6))
+
+    def move_forearm(self, elbow_in_base: np.ndarray, hand_in_base: np.ndarray) -> None:
+        """Place the forearm capsule between elbow and hand (its axis along elbow-hand)."""
+        if self.forearm is None:
+            return
+        key = tuple(float(x) for x in (*elbow_in_base, *hand_in_base))
+        if key == self._forearm_at:
+            return
+        self._forearm_at = key
+        e = self.base_to_world(elbow_in_base)
+        h = self.base_to_world(hand_in_base)
+        axis = h - e
+        n = float(np.linalg.norm(axis))
+        z = axis / n if n > 1e-9 else np.array([0.0, 0.0, 1.0])
+        # quaternion rotating +z onto the axis
+        cross = np.cross([0.0, 0.0, 1.0], z)
+        w = 1.0 + float(z[2])
+        quat = [0.0, 1.0, 0.0, 0.0] if w < 1e-9 else [*cross, w]
+        qn = np.array(quat) / np.linalg.norm(quat)
+        pb.resetBasePositionAndOrientation(
+            self.forearm, ((e + h) / 2.0).tolist(), qn.tolist(), physicsClientId=self.client
+        )
 
     def move_hand(self, hand_in_base: np.ndarray) -> None:
         """Place the hand sphere; a no-op when it has not moved (keeps contact caches)."""
@@ -180,7 +233,24 @@ class World:
 
     # -- contact queries -----------------------------------------------------------------
     def hand_in_contact(self) -> bool:
-        return bool(pb.getContactPoints(self.robot, self.hand, physicsClientId=self.client))
+        """True when any robot link touches the hand sphere or the forearm capsule."""
+        c = self.client
+        if pb.getContactPoints(self.robot, self.hand, physicsClientId=c):
+            return True
+        return self.forearm is not None and bool(
+            pb.getContactPoints(self.robot, self.forearm, physicsClientId=c)
+        )
+
+    def scene_in_contact(self, ignore: set[int] | None = None) -> bool:
+        """True when a robot link touches a scene body other than those in ``ignore``."""
+        c = self.client
+        for body in self.scene_bodies:
+            if ignore and body in ignore:
+                continue
+            for pt in pb.getContactPoints(self.robot, body, physicsClientId=c):
+                if not (body == self.pedestal and pt[3] in (-1, 0)):  # base on its pedestal
+                    return True
+        return False
 
     def clearance_m(self, max_distance_m: float = CLEARANCE_CAP_M) -> float:
         """Closest robot-link surface to hand surface (m, negative in penetration).
@@ -188,10 +258,13 @@ class World:
         Queried up to ``max_distance_m`` (PyBullet skips farther links in its broadphase,
         which keeps the query cheap); beyond it the cap itself is returned.
         """
-        pts = pb.getClosestPoints(
-            self.robot, self.hand, max_distance_m, physicsClientId=self.client
-        )
-        return min((pt[8] for pt in pts), default=max_distance_m)
+        c = self.client
+        pts = pb.getClosestPoints(self.robot, self.hand, max_distance_m, physicsClientId=c)
+        best = min((pt[8] for pt in pts), default=max_distance_m)
+        if self.forearm is not None:
+            pts = pb.getClosestPoints(self.robot, self.forearm, max_distance_m, physicsClientId=c)
+            best = min(best, min((pt[8] for pt in pts), default=max_distance_m))
+        return best
 
     def tcp_from_bullet(self) -> np.ndarray:
         """tool0 origin from PyBullet's own forward kinematics (base frame), for checks."""
