@@ -75,7 +75,7 @@ def _run_experiment(
 ) -> None:
     from cobotgear_cli.config import load_config
     from cobotgear_cli.experiment import execute, plan
-    from cobotgear_cli.figures import draw_xy_paths
+    from cobotgear_cli.figures import draw_all
 
     t0 = time.perf_counter()
     try:
@@ -87,7 +87,7 @@ def _run_experiment(
     label = f"{p.experiment} {'sweep ' + sweep if sweep else 'run'}"
     with typer.progressbar(length=len(p.runs), label=label, file=sys.stderr) as bar:
         result = execute(p, workers=workers, on_done=lambda _s: bar.update(1))
-    figs = draw_xy_paths(p.out_dir)
+    figs = draw_all(p.out_dir)
     df = result.summary
     cols = [
         "run_id",
@@ -98,12 +98,36 @@ def _run_experiment(
         "max_path_deviation_m",
         "mode_switches",
     ]
+    if p.runs and p.runs[0].config.task.kind != "point_to_point":
+        cols = [
+            "run_id",
+            "laps",
+            "objects_placed",
+            "task_time_s",
+            "baseline_task_time_s",
+            "collisions",
+            "env_collisions",
+            "free_drive_entries",
+            "min_clearance_m",
+        ]
     typer.echo(df[cols].to_string(index=False, float_format=lambda v: f"{v:.4f}"))
     typer.echo(
         f"wrote {p.out_dir}/summary.csv, {len(p.runs)} traces, "
         f"{', '.join(str(f) for f in figs if f.suffix == '.png')} "
         f"in {time.perf_counter() - t0:.1f} s"
     )
+
+
+@run_app.command("triangle")
+def run_triangle(
+    config: ConfigOpt = None,
+    set_: SetOpt = None,
+    seed: SeedOpt = None,
+    out: OutOpt = None,
+    workers: WorkersOpt = DEFAULT_WORKERS,
+) -> None:
+    """Section IV: the TCP loops A-B-C while a tracked hand reaches into the shared area."""
+    _run_experiment("triangle", config, set_, seed, out, None, None, workers)
 
 
 @run_app.command("point-to-point")
@@ -150,10 +174,10 @@ def sweep(
 @app.command()
 def figures(results_dir: Annotated[Path, typer.Argument(help="a run or sweep output dir")]) -> None:
     """Redraw the figures of RESULTS_DIR from its CSVs, without simulating."""
-    from cobotgear_cli.figures import draw_xy_paths
+    from cobotgear_cli.figures import draw_all
 
     try:
-        paths = draw_xy_paths(results_dir)
+        paths = draw_all(results_dir)
     except CobotGearError as exc:
         _fail(exc)
     for p in paths:

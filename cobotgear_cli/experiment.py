@@ -44,8 +44,11 @@ class ExperimentResult:
         return pd.DataFrame([s.as_row() for s in self.summaries])
 
 
-def _run_id(scenario: str, theta: float, d_at: float) -> str:
-    return f"{scenario}__theta{theta:g}__dat{d_at:g}"
+def _run_id(cfg: ExperimentConfig, scenario: str, seed: int) -> str:
+    c = cfg.controller
+    if cfg.task.kind == "point_to_point":
+        return f"{scenario}__theta{c.theta_obs_deg:g}__dat{c.d_at:g}"
+    return f"{cfg.experiment.name}__{scenario}__seed{seed}"
 
 
 def plan(
@@ -74,14 +77,19 @@ def plan(
     runs = []
     for cfg in configs:
         for sc in cfg.human.scenarios():
-            rid = _run_id(sc.name, cfg.controller.theta_obs_deg, cfg.controller.d_at)
+            rid = _run_id(cfg, sc.name, seed)
             runs.append(RunSpec(rid, cfg.experiment.name, sc, cfg, seed))
     return Plan(config.experiment.name, sweep or "none", tuple(runs), out_dir)
 
 
 def _simulate_one(spec: RunSpec) -> tuple[RunSummary, pd.DataFrame, dict]:
     outcome = simulate(spec)
-    return summarize(outcome, ""), outcome.trace, {"tcp_offset": list(outcome.tcp_offset)}
+    extra: dict = {"tcp_offset": list(outcome.tcp_offset)}
+    baseline = None
+    if spec.config.task.kind != "point_to_point":  # the same task without the human
+        baseline = simulate(spec, human_present=False)
+        extra["baseline_trace"] = baseline.trace
+    return summarize(outcome, "", baseline), outcome.trace, extra
 
 
 def _meta(spec: RunSpec, sweep: str, extra: dict) -> dict:
@@ -111,6 +119,8 @@ def execute(
         summary = _with_sweep(summary, p.sweep)
         run_dir = out / "runs" / spec.run_id
         atomic_write_csv(run_dir / "trace.csv", trace)
+        if "baseline_trace" in extra:
+            atomic_write_csv(run_dir / "baseline_trace.csv", extra["baseline_trace"])
         write_json(run_dir / "meta.json", _meta(spec, p.sweep, extra))
         done[spec.run_id] = summary
         rows = sorted(done.values(), key=lambda s: order[s.run_id])

@@ -20,7 +20,16 @@ from matplotlib.patches import Circle
 from cobotgear_cli.errors import InputFileError
 from cobotgear_cli.outputs import atomic_write_bytes
 
-SUMMARY_COLUMNS = ("run_id", "scenario", "sweep", "theta_obs_deg", "d_at_m", "hand_x", "hand_y")
+SUMMARY_COLUMNS = (
+    "run_id",
+    "experiment",
+    "scenario",
+    "sweep",
+    "theta_obs_deg",
+    "d_at_m",
+    "hand_x",
+    "hand_y",
+)
 TRACE_COLUMNS = ("t", "mode", "tcp_x", "tcp_y", "goal_x", "goal_y")
 _TITLES = {
     "theta_obs": ("Fig. 5 equivalent: path vs theta_OBS", "theta_obs_deg", "θ_OBS = {:g}°"),
@@ -134,3 +143,17 @@ def draw_xy_paths(results_dir: Path, hand_radius_m: float | None = None) -> list
     fig.subplots_adjust(right=0.82)
     fig.suptitle(f"{title} (XY plane, drawn by cobotgear from {results_dir.name}/)", fontsize=10)
     return _save(fig, results_dir / "figures", FIGURE_NAMES.get(sweep, "xy_paths"))
+
+
+def draw_all(results_dir: Path) -> list[Path]:
+    """Every figure of a run, sweep or task directory, from its CSVs alone."""
+    summary = (
+        read_csv(results_dir / "summary.csv", SUMMARY_COLUMNS) if results_dir.is_dir() else None
+    )
+    if summary is None:
+        raise InputFileError(f"{results_dir}: not a results directory")
+    if set(summary["experiment"]) <= {"point-to-point"}:
+        return draw_xy_paths(results_dir)
+    from cobotgear_cli.task_figures import draw_task
+
+    return draw_task(results_dir, summary)

@@ -43,6 +43,14 @@ class RunSummary:
     time_free_drive_s: float
     time_protective_stop_s: float
     mode_switches: int
+    tracker: str = "ideal"
+    laps: float = float("nan")
+    objects_placed: float = float("nan")
+    task_time_s: float = float("nan")
+    baseline_task_time_s: float = float("nan")
+    collisions: int = 0
+    env_collisions: int = 0
+    free_drive_entries: int = 0
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -69,7 +77,7 @@ def _duration(outcome: RunOutcome) -> float:
     return round(t, 6) if t == t else outcome.duration_s
 
 
-def summarize(outcome: RunOutcome, sweep: str) -> RunSummary:
+def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = None) -> RunSummary:
     spec = outcome.spec
     cfg = spec.config
     tr = outcome.trace
@@ -111,4 +119,26 @@ def summarize(outcome: RunOutcome, sweep: str) -> RunSummary:
         time_free_drive_s=round(count[Mode.FREE_DRIVE] * period, 9),
         time_protective_stop_s=round(count[Mode.PROTECTIVE_STOP] * period, 9),
         mode_switches=switches,
+        tracker=cfg.tracker.model,
+        laps=_laps(outcome),
+        task_time_s=_task_time(outcome),
+        baseline_task_time_s=_task_time(baseline) if baseline is not None else float("nan"),
+        collisions=outcome.contact_events,
+        env_collisions=outcome.env_contact_events,
+        free_drive_entries=sum(b == Mode.FREE_DRIVE.value and a != b for a, b in pairwise(modes)),
     )
+
+
+def _laps(outcome: RunOutcome) -> float:
+    task = outcome.spec.config.task
+    if not task.waypoints:
+        return float("nan")
+    return float(len(outcome.goals_reached_s) // len(task.waypoints))
+
+
+def _task_time(outcome: RunOutcome) -> float:
+    """Time at which the last goal was reached (NaN when it was not)."""
+    n_goals = len(outcome.spec.config.task.goals())
+    if len(outcome.goals_reached_s) < n_goals:
+        return float("nan")
+    return round(outcome.goals_reached_s[-1], 6)
