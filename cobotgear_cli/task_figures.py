@@ -58,9 +58,11 @@ def _load(results_dir: Path, run_id: str) -> tuple[pd.DataFrame, pd.DataFrame]:
 
 
 def _waypoints(trace: pd.DataFrame) -> np.ndarray:
+    """The start, then every distinct goal in the order first visited."""
     g = trace[["goal_x", "goal_y", "goal_z"]].to_numpy()
+    start = trace[["tcp_x", "tcp_y", "tcp_z"]].to_numpy()[:1]
     keep = [0] + [i for i in range(1, len(g)) if not np.allclose(g[i], g[i - 1])]
-    pts = g[keep]
+    pts = np.vstack([start, g[keep]])
     uniq: list[np.ndarray] = []
     for p in pts:
         if not any(np.allclose(p, u) for u in uniq):
