@@ -226,7 +226,9 @@ def reproduce(
         state["bar"].__exit__(None, None, None)  # type: ignore[union-attr]
     held = sum(c.holds for c in res.claims)
     typer.echo(f"claims: {held}/{len(res.claims)} hold (see {out}/README.md, {out}/claims.csv)")
-    for c in res.claims:
+    held_t = sum(c.holds for c in res.task_claims)
+    typer.echo(f"task claims: {held_t}/{len(res.task_claims)} hold ({out}/task_claims.csv)")
+    for c in res.claims + res.task_claims:
         if not c.holds:
             typer.echo(f"  does not hold: {c.claim} {c.scenario}: {c.measured}")
     typer.echo(f"reproduce-figures: {res.wall_s:.1f} s wall time, results in {out}/")

@@ -20,9 +20,9 @@ import pandas as pd
 
 from cobotgear_cli.calibration.placements import placement_family
 from cobotgear_cli.claims import ClaimResult, check_all
-from cobotgear_cli.config import ExperimentConfig, load_config
-from cobotgear_cli.experiment import execute, plan
-from cobotgear_cli.figures import draw_xy_paths
+from cobotgear_cli.config import ExperimentConfig, experiment_path, load_config
+from cobotgear_cli.experiment import Plan, execute, plan
+from cobotgear_cli.figures import draw_all
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, git_commit
 
 PAPER_TYPE1 = {"in_path"}
@@ -36,15 +36,78 @@ README_START = "<!-- claims:start (written by `cobotgear reproduce`) -->"
 README_END = "<!-- claims:end -->"
 
 
+TASK_CLAIMS = {
+    "T1": "no collision between the robot and the human, or the scene",
+    "T2": "the robot avoids the hand and then returns to its path (task completed)",
+    "T3": "the task takes longer with the human than without",
+    "T4": "free drive is entered and left",
+}
+
+
+def task_claims(summary: pd.DataFrame) -> list[ClaimResult]:
+    """The section IV/V claims on one task's summary rows."""
+    out: list[ClaimResult] = []
+    for _, r in summary.iterrows():
+        sc = str(r["run_id"])
+        avoid = float(r["time_avoid_type1_s"] + r["time_avoid_type2_s"])
+        done = bool(r["reached_goal"]) and r["task_time_s"] == r["task_time_s"]
+        out += [
+            ClaimResult(
+                "T1",
+                sc,
+                int(r["collisions"]) == 0 and int(r["env_collisions"]) == 0,
+                f"{int(r['collisions'])} human, {int(r['env_collisions'])} scene "
+                f"contact events; min clearance {r['min_clearance_m'] * 1000:.0f} mm",
+                float(r["min_clearance_m"]),
+            ),
+            ClaimResult(
+                "T2",
+                sc,
+                avoid > 0 and done,
+                f"{avoid:.1f} s in avoidance, task completed: {done}",
+                avoid,
+            ),
+            ClaimResult(
+                "T3",
+                sc,
+                float(r["task_time_s"]) > float(r["baseline_task_time_s"]),
+                f"{r['task_time_s']:.1f} s with, {r['baseline_task_time_s']:.1f} s without",
+                float(r["task_time_s"] - r["baseline_task_time_s"]),
+            ),
+            ClaimResult(
+                "T4",
+                sc,
+                int(r["free_drive_entries"]) >= 1 and done,
+                f"{int(r['free_drive_entries'])} entries, {r['time_free_drive_s']:.1f} s "
+                "in free drive, then resumed"
+                if done
+                else "not resumed",
+                float(r["time_free_drive_s"]),
+            ),
+        ]
+    return out
+
+
+def task_markdown(claims: list[ClaimResult]) -> str:
+    lines = ["| claim | statement | run | holds | measured |", "|---|---|---|---|---|"]
+    for c in claims:
+        lines.append(
+            f"| {c.claim} | {TASK_CLAIMS[c.claim]} | {c.scenario} | "
+            f"{'yes' if c.holds else '**NO**'} | {c.measured} |"
+        )
+    return "\n".join(lines)
+
+
 @dataclass(frozen=True, slots=True)
 class ReproduceResult:
     claims: tuple[ClaimResult, ...]
     wall_s: float
     out_dir: Path
+    task_claims: tuple[ClaimResult, ...] = ()
 
     @property
     def all_hold(self) -> bool:
-        return all(c.holds for c in self.claims)
+        return all(c.holds for c in self.claims + self.task_claims)
 
 
 def family_config(cfg: ExperimentConfig) -> ExperimentConfig:
@@ -117,19 +180,40 @@ def run_reproduce(
         ("family theta_obs", plan(fam_cfg, out / "family" / "theta_obs", sweep="theta_obs")),
         ("family d_at", plan(fam_cfg, out / "family" / "d_at", sweep="d_at")),
     ]
-    summaries = {}
-    for label, p in jobs:
-        n = len(p.runs)
-        count = [0]
 
-        def tick(_s, label=label, n=n, count=count) -> None:
-            count[0] += 1
+    def run(label: str, p: Plan) -> pd.DataFrame:
+        done = 0
+
+        def tick(_summary: object) -> None:
+            nonlocal done
+            done += 1
             if progress:
-                progress(label, count[0], n)
+                progress(label, done, len(p.runs))
 
-        summaries[label] = execute(p, workers=workers, on_done=tick).summary
-    for d in ("sweep-theta_obs", "sweep-d_at"):
-        draw_xy_paths(out / d)
+        return execute(p, workers=workers, on_done=tick).summary
+
+    summaries = {label: run(label, p) for label, p in jobs}
+    tasks = [name for name in ("triangle", "pick-and-place") if experiment_path(name).is_file()]
+    for name in tasks:
+        summaries[name] = run(name, plan(load_config(name), out / name))
+    for d in ("sweep-theta_obs", "sweep-d_at", *tasks):
+        draw_all(out / d)
+    t_claims = [c for name in tasks for c in task_claims(summaries[name])]
+    atomic_write_csv(
+        out / "task_claims.csv",
+        pd.DataFrame(
+            [
+                {
+                    "claim": c.claim,
+                    "statement": TASK_CLAIMS[c.claim],
+                    "run": c.scenario,
+                    "holds": c.holds,
+                    "measured": c.measured,
+                }
+                for c in t_claims
+            ]
+        ),
+    )
     theta = pd.concat([summaries["sweep theta_obs"], summaries["family theta_obs"]])
     dat = pd.concat([summaries["sweep d_at"], summaries["family d_at"]])
     type1 = PAPER_TYPE1 | {p.name for p in fam_cfg.human.placements}
@@ -145,6 +229,33 @@ def run_reproduce(
         f"blend = {c.blend} (tau = {c.tau_per_m} 1/m, lambda = {c.blend_length_m} m), "
         f"angle_velocity = {c.angle_velocity}, type_hysteresis = {c.type_hysteresis_deg} deg"
     )
+    task_section = ""
+    if "triangle" in tasks:
+        rid = str(summaries["triangle"]["run_id"].iloc[0])
+        task_section += f"""
+## Triangle task (paper section IV, Figs. 7 and 8)
+
+The TCP loops A -> B -> C -> A three times while the hand (HTC Vive model) reaches into the
+B-C and C-A sections and once straight at the TCP. Orange: the path without the human;
+green: with the human; red dots: avoidance active; blue: free drive.
+
+![Fig. 7 equivalent](triangle/figures/fig7_paths_{rid}.png)
+
+![Fig. 8 equivalent](triangle/figures/fig8_timeline_{rid}.png)
+"""
+    if "pick-and-place" in tasks:
+        rid = str(summaries["pick-and-place"]["run_id"].iloc[0])
+        task_section += f"""
+## Pick and place (paper section V, Fig. 10)
+
+![Fig. 10 equivalent](pick-and-place/figures/fig10_tcp_xyz_{rid}.png)
+"""
+    if t_claims:
+        task_section += f"""
+### The claims of sections IV and V, as measured
+
+{task_markdown(t_claims)}
+"""
     readme_text = f"""# Results
 
 Everything in this directory was written by `cobotgear reproduce --out {out}`
@@ -170,10 +281,10 @@ directions (`family/`).
 {table}
 
 Per-placement numbers: `claims.csv`; per-run numbers: `*/summary.csv`.
-"""
+{task_section}"""
     atomic_write_text(out / "README.md", readme_text)
     _update_block(
         readme or Path("README.md"),
         f"{table}\n\nGains: {gains}. Measured by `make reproduce-figures` ({wall:.1f} s).",
     )
-    return ReproduceResult(tuple(claims), wall, out)
+    return ReproduceResult(tuple(claims), wall, out, tuple(t_claims))

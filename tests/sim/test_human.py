@@ -61,7 +61,7 @@ def test_random_reaches_reproducible_from_seed():
     args = ((0.0, 1.3, 0.6), (-0.3, 0.6, 0.5), (0.3, 0.9, 0.8), 60.0, 3.0, (0.6, 1.2), (0.5, 2.0))
     a, b, c = random_reaches(1, *args), random_reaches(1, *args), random_reaches(2, *args)
     assert a == b and a != c and len(a) > 3
-    for start, target, dur, dwell in a:
+    for _start, target, dur, dwell in a:
         assert -0.3 <= target[0] <= 0.3 and 0.6 <= target[1] <= 0.9
         assert 0.6 <= dur <= 1.2 and 0.5 <= dwell <= 2.0
 
