@@ -130,6 +130,18 @@ def run_triangle(
     _run_experiment("triangle", config, set_, seed, out, None, None, workers)
 
 
+@run_app.command("pick-and-place")
+def run_pick_and_place(
+    config: ConfigOpt = None,
+    set_: SetOpt = None,
+    seed: SeedOpt = None,
+    out: OutOpt = None,
+    workers: WorkersOpt = DEFAULT_WORKERS,
+) -> None:
+    """Section V: robot and person each move their four objects from a shared rack to a box."""
+    _run_experiment("pick-and-place", config, set_, seed, out, None, None, workers)
+
+
 @run_app.command("point-to-point")
 def run_point_to_point(
     config: ConfigOpt = None,

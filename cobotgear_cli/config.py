@@ -155,7 +155,7 @@ class HumanConfig(_Model):
     radius_m: float = Field(0.04, gt=0.0, le=0.3)
     position: Vec3 | None = Field(None, description="a single placement, scenario 'custom'")
     placements: tuple[Placement, ...] = ()
-    motion: str = Field("static", pattern="^(static|reaches|random|replay)$")
+    motion: str = Field("static", pattern="^(static|reaches|random|replay|task)$")
     rest: Vec3 = Field((0.0, 1.25, 0.6), description="hand position between reaches, m")
     reaches: tuple[Reach, ...] = ()
     random: RandomReaches = RandomReaches()
@@ -202,6 +202,37 @@ class SweepsConfig(_Model):
     d_at: SweepSpec = SweepSpec(values=(0.1, 0.2, 0.3))
 
 
+class SceneObject(_Model):
+    """An object on the rack: a 5 cm cube or cylinder owned by the robot or the human."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9_\-]+$")
+    shape: str = Field(pattern="^(cube|cylinder)$")
+    owner: str = Field(pattern="^(robot|human)$")
+    position: Vec3
+    colour: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
+
+    _v = field_validator("position")(_finite_vec)
+
+
+class SceneConfig(_Model):
+    """The pick-and-place scene: a rack, one box per side, the objects (base frame, m)."""
+
+    rack_center: Vec3 = (0.0, 0.85, 0.25)
+    rack_half_extents: Vec3 = (0.45, 0.1, 0.05)
+    robot_box: Vec3 = Field((-0.55, 0.45, 0.05), description="centre of the box floor")
+    human_box: Vec3 = Field((0.45, 1.2, 0.05), description="centre of the box floor")
+    box_half_size_m: float = Field(0.1, gt=0.02, le=0.5)
+    box_wall_height_m: float = Field(0.06, gt=0.0, le=0.5)
+    object_half_size_m: float = Field(0.025, gt=0.005, le=0.1)
+    object_mass_kg: float = Field(0.1, gt=0.0, le=5.0)
+    approach_height_m: float = Field(0.12, gt=0.02, le=0.5)
+    suction_range_m: float = Field(0.015, gt=0.0, le=0.1)
+    human_start_s: float = Field(2.0, ge=0.0, le=600.0)
+    human_reach_s: float = Field(0.9, gt=0.1, le=10.0)
+    human_grasp_s: float = Field(0.4, ge=0.0, le=10.0)
+    objects: tuple[SceneObject, ...] = ()
+
+
 class ExperimentConfig(_Model):
     """A whole experiment file."""
 
@@ -212,6 +243,7 @@ class ExperimentConfig(_Model):
     sim: SimConfig = SimConfig()
     human: HumanConfig
     tracker: TrackerConfig = TrackerConfig()
+    scene: SceneConfig = SceneConfig()
     sweeps: SweepsConfig = SweepsConfig()
 
     def to_toml(self) -> str:

@@ -46,6 +46,7 @@ class RunSummary:
     tracker: str = "ideal"
     laps: float = float("nan")
     objects_placed: float = float("nan")
+    human_objects_placed: float = float("nan")
     task_time_s: float = float("nan")
     baseline_task_time_s: float = float("nan")
     collisions: int = 0
@@ -121,12 +122,18 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         mode_switches=switches,
         tracker=cfg.tracker.model,
         laps=_laps(outcome),
+        objects_placed=_num(outcome.objects_placed),
+        human_objects_placed=_num(outcome.human_objects_placed),
         task_time_s=_task_time(outcome),
         baseline_task_time_s=_task_time(baseline) if baseline is not None else float("nan"),
         collisions=outcome.contact_events,
         env_collisions=outcome.env_contact_events,
         free_drive_entries=sum(b == Mode.FREE_DRIVE.value and a != b for a, b in pairwise(modes)),
     )
+
+
+def _num(v: int | None) -> float:
+    return float("nan") if v is None else float(v)
 
 
 def _laps(outcome: RunOutcome) -> float:
@@ -138,7 +145,9 @@ def _laps(outcome: RunOutcome) -> float:
 
 def _task_time(outcome: RunOutcome) -> float:
     """Time at which the last goal was reached (NaN when it was not)."""
-    n_goals = len(outcome.spec.config.task.goals())
+    from cobotgear_cli.sim.runner import task_plan
+
+    n_goals = len(task_plan(outcome.spec.config).goals)
     if len(outcome.goals_reached_s) < n_goals:
         return float("nan")
     return round(outcome.goals_reached_s[-1], 6)

@@ -41,11 +41,12 @@ TASK_CLAIMS = {
     "T2": "the robot avoids the hand and then returns to its path (task completed)",
     "T3": "the task takes longer with the human than without",
     "T4": "free drive is entered and left",
+    "T5": "each side puts its four objects into its box",
 }
 
 
-def task_claims(summary: pd.DataFrame) -> list[ClaimResult]:
-    """The section IV/V claims on one task's summary rows."""
+def task_claims(summary: pd.DataFrame, free_drive: bool = True) -> list[ClaimResult]:
+    """The section IV/V claims on one task's summary rows (T4 only where asked)."""
     out: list[ClaimResult] = []
     for _, r in summary.iterrows():
         sc = str(r["run_id"])
@@ -198,7 +199,9 @@ def run_reproduce(
         summaries[name] = run(name, plan(load_config(name), out / name))
     for d in ("sweep-theta_obs", "sweep-d_at", *tasks):
         draw_all(out / d)
-    t_claims = [c for name in tasks for c in task_claims(summaries[name])]
+    t_claims = [
+        c for name in tasks for c in task_claims(summaries[name], free_drive=name == "triangle")
+    ]
     atomic_write_csv(
         out / "task_claims.csv",
         pd.DataFrame(

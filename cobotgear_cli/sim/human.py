@@ -101,6 +101,11 @@ class SegmentMotion(_WithElbow):
         s = (t_s - seg.t0_s) / seg.duration_s
         return seg.p0 + (seg.p1 - seg.p0) * min_jerk(s)
 
+    @property
+    def end_s(self) -> float:
+        """When the last segment ends (the hand is back at rest)."""
+        return max((s.t0_s + s.duration_s for s in self.segments), default=0.0)
+
     def peak_speed(self) -> float:
         return max(
             (

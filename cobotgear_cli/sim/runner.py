@@ -26,6 +26,7 @@ from cobotgear_cli.controller import (
     RobotState,
 )
 from cobotgear_cli.errors import ConfigError
+from cobotgear_cli.pick_place import TaskPlan, human_plan, robot_plan
 from cobotgear_cli.robot.model import UR10Model
 from cobotgear_cli.sim.human import (
     HandMotion,
@@ -35,6 +36,7 @@ from cobotgear_cli.sim.human import (
     random_reaches,
     reach_segments,
 )
+from cobotgear_cli.sim.scene import Scene
 from cobotgear_cli.sim.tracker import Tracker, make_tracker
 from cobotgear_cli.sim.world import World, WorldSpec
 
@@ -83,6 +85,8 @@ class RunOutcome:
     goals_reached_s: tuple[float, ...] = ()
     contact_events: int = 0
     env_contact_events: int = 0
+    objects_placed: int | None = None
+    human_objects_placed: int | None = None
 
 
 @lru_cache(maxsize=4)
@@ -98,6 +102,14 @@ def _world(physics_hz: float, pedestal_height_m: float, damping: float) -> World
     )
 
 
+def task_plan(config: ExperimentConfig) -> TaskPlan:
+    """The TCP's goals and the actions on reaching them."""
+    if config.task.kind == "pick_and_place":
+        return robot_plan(config)
+    goals = tuple(np.array(g, dtype=float) for g in config.task.goals())
+    return TaskPlan(goals, (None,) * len(goals))
+
+
 def start_configuration(
     model: UR10Model, config: ExperimentConfig
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -106,14 +118,20 @@ def start_configuration(
     start = np.array(config.task.start)
     rot = model.tool_down_rotation(start)
     q0 = model.inverse_kinematics(start, rot, model.aimed_seed(start))
-    for goal in dict.fromkeys(config.task.goals()):
-        model.inverse_kinematics(np.array(goal), rot, q0)
+    seen: set[tuple[float, ...]] = set()
+    for goal in task_plan(config).goals:
+        key = tuple(np.round(goal, 9))
+        if key not in seen:
+            seen.add(key)
+            model.inverse_kinematics(goal, rot, q0)
     return q0, rot
 
 
 def human_motion(cfg: ExperimentConfig, scenario: Placement, seed: int) -> HandMotion:
     """The configured motion source (static placements use the scenario's position)."""
     h = cfg.human
+    if h.motion == "task":
+        return human_plan(cfg)[0]
     if h.motion == "static":
         return StaticHand(scenario.position, h.elbow_offset)
     if h.motion == "replay":
@@ -196,7 +214,14 @@ def simulate(
     world.reset(q0, hand.position_at(0.0), cfg.human.radius_m, forearm)
     moving = not hand.is_static
 
-    goals = [np.array(g, dtype=float) for g in cfg.task.goals()]
+    plan = task_plan(cfg)
+    goals = list(plan.goals)
+    carries = human_plan(cfg)[1] if (cfg.human.motion == "task" and human_present) else ()
+    dropped: set[str] = set()
+    # a pick-and-place run lasts until the person has finished their objects too
+    human_end_s = hand.end_s if carries and isinstance(hand, SegmentMotion) else 0.0
+    scene = Scene.build(world, cfg.scene) if cfg.task.kind == "pick_and_place" else None
+    grip = np.array([0.0, 0.0, cfg.human.radius_m + cfg.scene.object_half_size_m])
     goal_index = 0
     goal = goals[0]
     goal_vel = np.zeros(3)
@@ -236,6 +261,12 @@ def simulate(
             world.move_hand(true_hand)
             if forearm is not None:
                 world.move_forearm(hand.elbow_at(t), true_hand)
+            for carry in carries:
+                if carry.t0_s <= t <= carry.t1_s:
+                    scene.place(carry.name, true_hand - grip)
+                elif t > carry.t1_s and carry.name not in dropped:
+                    scene.place(carry.name, np.array(carry.drop_at))
+                    dropped.add(carry.name)
         if need_tick or need_trace or world.free_drive:
             q, dq = world.joint_state()
             kin = model.kinematics(q)
@@ -247,10 +278,17 @@ def simulate(
             last = goal_index == len(goals) - 1
             if last:
                 if err < cfg.task.settle_tolerance_m and float(np.linalg.norm(v_tcp)) < 0.005:
-                    goals_reached.append(t)
-                    reached = True
+                    if len(goals_reached) < len(goals):
+                        goals_reached.append(t)
+                    reached = t >= human_end_s
             elif err < cfg.task.goal_tolerance_m:
                 goals_reached.append(t)
+                action = plan.actions[goal_index]
+                if scene is not None and action is not None:
+                    if action == "release":
+                        scene.release()
+                    else:
+                        scene.attach(action.split(":", 1)[1], kin.tcp_in_base)
                 goal_index += 1
                 goal = goals[goal_index]
             state = ControlState(
@@ -314,12 +352,20 @@ def simulate(
                     contact_events += 1
             in_contact = touching
         if need_trace:
-            env = world.scene_in_contact()
+            env = world.scene_in_contact(scene.grasp_ignore() if scene is not None else None)
             if env and not in_env:
                 env_events += 1
             in_env = env
         step += 1
     loop_wall_s = time.perf_counter() - loop_start
+    placed = (None, None)
+    if scene is not None:
+        objs = cfg.scene.objects
+        placed = (
+            sum(scene.in_box(o.name, "robot") for o in objs if o.owner == "robot"),
+            sum(scene.in_box(o.name, "human") for o in objs if o.owner == "human"),
+        )
+        scene.remove()
     q, _ = world.joint_state()
     final_err = float(np.linalg.norm(model.kinematics(q).tcp_in_base - goals[-1]))
     trace = pd.DataFrame(rows, columns=TRACE_COLUMNS)
@@ -338,4 +384,6 @@ def simulate(
         goals_reached_s=tuple(goals_reached),
         contact_events=contact_events,
         env_contact_events=env_events,
+        objects_placed=placed[0],
+        human_objects_placed=placed[1],
     )
