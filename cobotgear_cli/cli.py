@@ -35,6 +35,10 @@ SetOpt = Annotated[
 ]
 SeedOpt = Annotated[int | None, typer.Option("--seed", help="seed (default: the config's)")]
 OutOpt = Annotated[Path | None, typer.Option("--out", help="output directory")]
+RenderOpt = Annotated[
+    bool,
+    typer.Option("--render", help="write runs/<id>/animation.gif (TinyRenderer, 4 frames/s)"),
+]
 WorkersOpt = Annotated[
     int, typer.Option("--workers", min=1, help="parallel processes (default: all cores)")
 ]
@@ -125,9 +129,10 @@ def run_triangle(
     seed: SeedOpt = None,
     out: OutOpt = None,
     workers: WorkersOpt = DEFAULT_WORKERS,
+    render: RenderOpt = False,
 ) -> None:
     """Section IV: the TCP loops A-B-C while a tracked hand reaches into the shared area."""
-    _run_experiment("triangle", config, set_, seed, out, None, None, workers)
+    _run_experiment("triangle", config, _render(set_, render), seed, out, None, None, workers)
 
 
 @run_app.command("pick-and-place")
@@ -137,9 +142,10 @@ def run_pick_and_place(
     seed: SeedOpt = None,
     out: OutOpt = None,
     workers: WorkersOpt = DEFAULT_WORKERS,
+    render: RenderOpt = False,
 ) -> None:
     """Section V: robot and person each move their four objects from a shared rack to a box."""
-    _run_experiment("pick-and-place", config, set_, seed, out, None, None, workers)
+    _run_experiment("pick-and-place", config, _render(set_, render), seed, out, None, None, workers)
 
 
 @run_app.command("point-to-point")
@@ -149,9 +155,14 @@ def run_point_to_point(
     seed: SeedOpt = None,
     out: OutOpt = None,
     workers: WorkersOpt = DEFAULT_WORKERS,
+    render: RenderOpt = False,
 ) -> None:
     """Section III: the TCP moves from start to goal past each hand placement."""
-    _run_experiment("point-to-point", config, set_, seed, out, None, None, workers)
+    _run_experiment("point-to-point", config, _render(set_, render), seed, out, None, None, workers)
+
+
+def _render(sets: list[str] | None, render: bool) -> list[str]:
+    return [*(sets or []), *(["sim.render_fps=4"] if render else [])]
 
 
 def _parse_values(text: str | None) -> list[float] | None:

@@ -89,6 +89,9 @@ class SimConfig(_Model):
     control_period_s: float = Field(0.1, gt=0.0, le=1.0, description="paper: T = 100 ms")
     trace_period_s: float = Field(0.05, gt=0.0, le=1.0)
     free_drive_damping_nms: float = Field(2.0, ge=0.0, le=100.0)
+    render_fps: float = Field(
+        0.0, ge=0.0, le=30.0, description="animation frames per simulated second (0: none)"
+    )
     contact_check_margin_m: float = Field(
         0.05,
         ge=0.0,

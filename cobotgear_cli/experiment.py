@@ -83,11 +83,16 @@ def plan(
 
 
 def _simulate_one(spec: RunSpec) -> tuple[RunSummary, pd.DataFrame, dict]:
-    outcome = simulate(spec)
+    is_task = spec.config.task.kind != "point_to_point"
+    outcome = simulate(spec, snapshot=is_task)
     extra: dict = {"tcp_offset": list(outcome.tcp_offset)}
+    if outcome.frames:
+        extra["frames"] = outcome.frames
+    if outcome.snapshot is not None:
+        extra["snapshot"] = outcome.snapshot
     baseline = None
     if spec.config.task.kind != "point_to_point":  # the same task without the human
-        baseline = simulate(spec, human_present=False)
+        baseline = simulate(spec, human_present=False, animate=False)
         extra["baseline_trace"] = baseline.trace
     return summarize(outcome, "", baseline), outcome.trace, extra
 
@@ -121,6 +126,15 @@ def execute(
         atomic_write_csv(run_dir / "trace.csv", trace)
         if "baseline_trace" in extra:
             atomic_write_csv(run_dir / "baseline_trace.csv", extra["baseline_trace"])
+        if "frames" in extra or "snapshot" in extra:
+            from cobotgear_cli.sim.render import save_gif, save_png
+
+            if "frames" in extra:
+                save_gif(
+                    run_dir / "animation.gif", list(extra["frames"]), spec.config.sim.render_fps
+                )
+            if "snapshot" in extra:
+                save_png(out / "figures" / "scene.png", extra["snapshot"])
         write_json(run_dir / "meta.json", _meta(spec, p.sweep, extra))
         done[spec.run_id] = summary
         rows = sorted(done.values(), key=lambda s: order[s.run_id])

@@ -87,6 +87,8 @@ class RunOutcome:
     env_contact_events: int = 0
     objects_placed: int | None = None
     human_objects_placed: int | None = None
+    frames: tuple[np.ndarray, ...] = ()
+    snapshot: np.ndarray | None = None
 
 
 @lru_cache(maxsize=4)
@@ -186,6 +188,8 @@ def simulate(
     tracker: Tracker | None = None,
     push: PushFn | None = None,
     human_present: bool = True,
+    snapshot: bool = False,
+    animate: bool = True,
 ) -> RunOutcome:
     """Run one episode headless and return its trace.
 
@@ -251,6 +255,18 @@ def simulate(
     t = 0.0
     true_hand = hand.position_at(0.0)
     check_contacts = True
+    renderer = None
+    frames: list[np.ndarray] = []
+    snap = None
+    n_frame = round(sim.physics_hz / sim.render_fps) if (sim.render_fps > 0 and animate) else 0
+    if n_frame or snapshot:
+        from cobotgear_cli.sim.render import Renderer
+
+        marks = (
+            list(dict.fromkeys(tuple(g) for g in cfg.task.waypoints)) if cfg.task.waypoints else []
+        )
+        renderer = Renderer(world, cfg.controller.d_at, [np.array(m) for m in marks])
+        snap = renderer.frame(true_hand) if snapshot else None
     loop_start = time.perf_counter()
     while step <= max_steps:
         t = step * dt
@@ -338,6 +354,8 @@ def simulate(
                     weight,
                 ]
             )
+        if n_frame and step % n_frame == 0:
+            frames.append(renderer.frame(true_hand))
         if reached:
             break
         if world.free_drive:
@@ -358,6 +376,8 @@ def simulate(
             in_env = env
         step += 1
     loop_wall_s = time.perf_counter() - loop_start
+    if renderer is not None:
+        renderer.close()
     placed = (None, None)
     if scene is not None:
         objs = cfg.scene.objects
@@ -386,4 +406,6 @@ def simulate(
         env_contact_events=env_events,
         objects_placed=placed[0],
         human_objects_placed=placed[1],
+        frames=tuple(frames),
+        snapshot=snap,
     )
