@@ -32,6 +32,9 @@ class BenchResult:
     bare_step_us: float
     loop_ratio: float
     sweeps_wall_s: float
+    loop_step_human_us: float
+    bare_step_human_us: float
+    loop_ratio_human: float
 
     def as_dict(self) -> dict[str, float]:
         return {k: round(v, 3) for k, v in asdict(self).items()}
@@ -50,6 +53,10 @@ class BenchResult:
                 f"loop per step      {self.loop_step_us:8.1f} us",
                 f"bare physics step  {self.bare_step_us:8.1f} us (same robot and scene)",
                 line("loop ratio", self.loop_ratio, LOOP_RATIO_BUDGET),
+                f"human loop / step  {self.loop_step_human_us:8.1f} us (triangle, moving hand,"
+                " HTC Vive tracker)",
+                f"bare step, human   {self.bare_step_human_us:8.1f} us",
+                line("loop ratio, human", self.loop_ratio_human, LOOP_RATIO_BUDGET),
                 line("both sweeps", self.sweeps_wall_s, SWEEPS_BUDGET_S, " s"),
             ]
         )
@@ -123,15 +130,17 @@ def bench_controller(repeats: int) -> tuple[float, float]:
     return statistics.median(s), statistics.median(f)
 
 
-def bench_loop() -> tuple[float, float]:
+def bench_loop(
+    experiment: str = "point-to-point", overrides: tuple[str, ...] = ()
+) -> tuple[float, float]:
     """Per physics step: the full loop of a paper run (controller ticks, tracing, contact
     and clearance queries; set-up and IK excluded), and a bare replay of the same joint
     commands (same robot, scene and motion) with nothing but the motor calls and steps."""
     from cobotgear_cli.config import load_config
-    from cobotgear_cli.sim.runner import RunSpec, _world, simulate
+    from cobotgear_cli.sim.runner import RunSpec, _world, human_motion, simulate
 
-    cfg = load_config("point-to-point")
-    spec = RunSpec("bench", "point-to-point", cfg.human.scenarios()[0], cfg, 0)
+    cfg = load_config(experiment, list(overrides))
+    spec = RunSpec("bench", experiment, cfg.human.scenarios()[0], cfg, 0)
     simulate(spec)  # warm caches
     n_tick = cfg.sim.steps_per_tick
     loops, bares = [], []
@@ -143,10 +152,22 @@ def bench_loop() -> tuple[float, float]:
             cfg.sim.physics_hz, cfg.robot.pedestal_height_m, cfg.sim.free_drive_damping_nms
         )
         q0 = out.trace[[f"q{i}" for i in range(1, 7)]].iloc[0].to_numpy()
-        world.reset(q0, np.array(spec.scenario.position), cfg.human.radius_m)
+        hand = human_motion(cfg, spec.scenario, 0)
+        forearm = None
+        if cfg.human.forearm:
+            length = float(np.linalg.norm(cfg.human.elbow_offset))
+            forearm = (hand.elbow_at(0.0), cfg.human.forearm_radius_m, length)
+        world.reset(q0, hand.position_at(0.0), cfg.human.radius_m, forearm)
         commands = out.tick_commands
+        moving = not hand.is_static
+        dt = 1.0 / cfg.sim.physics_hz
         t0 = time.perf_counter()
         for k in range(steps):
+            if moving:  # the bare scene still moves its human, as the loop does
+                h = hand.position_at(k * dt)
+                world.move_hand(h)
+                if forearm is not None:
+                    world.move_forearm(hand.elbow_at(k * dt), h)
             if k % n_tick == 0 and k // n_tick < len(commands):
                 world.command_velocity(commands[k // n_tick])
             world.step()
@@ -170,6 +191,7 @@ def run_bench(repeats: int = 2000) -> BenchResult:
     step_us, floor_us = bench_controller(repeats)
     loop_us, bare_us = bench_loop()
     sweeps_s = bench_sweeps()
+    loop_h, bare_h = bench_loop("triangle", ("task.laps=1",))
     return BenchResult(
         controller_step_us=step_us,
         controller_floor_us=floor_us,
@@ -178,4 +200,7 @@ def run_bench(repeats: int = 2000) -> BenchResult:
         bare_step_us=bare_us,
         loop_ratio=loop_us / bare_us,
         sweeps_wall_s=sweeps_s,
+        loop_step_human_us=loop_h,
+        bare_step_human_us=bare_h,
+        loop_ratio_human=loop_h / bare_h,
     )
