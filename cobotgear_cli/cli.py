@@ -89,8 +89,11 @@ def _run_experiment(
     except CobotGearError as exc:
         _fail(exc)
     label = f"{p.experiment} {'sweep ' + sweep if sweep else 'run'}"
-    with typer.progressbar(length=len(p.runs), label=label, file=sys.stderr) as bar:
-        result = execute(p, workers=workers, on_done=lambda _s: bar.update(1))
+    try:
+        with typer.progressbar(length=len(p.runs), label=label, file=sys.stderr) as bar:
+            result = execute(p, workers=workers, on_done=lambda _s: bar.update(1))
+    except CobotGearError as exc:
+        _fail(exc)
     figs = draw_all(p.out_dir)
     df = result.summary
     cols = [

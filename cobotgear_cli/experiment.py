@@ -19,7 +19,13 @@ from cobotgear_cli.config import SWEEP_KEYS, ExperimentConfig, with_value
 from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.metrics import RunSummary, summarize
 from cobotgear_cli.outputs import atomic_write_csv, git_commit, package_versions, write_json
-from cobotgear_cli.sim.runner import RunSpec, robot_model, simulate, start_configuration
+from cobotgear_cli.sim.runner import (
+    RunSpec,
+    human_motion,
+    robot_model,
+    simulate,
+    start_configuration,
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,6 +83,7 @@ def plan(
     runs = []
     for cfg in configs:
         for sc in cfg.human.scenarios():
+            human_motion(cfg, sc, seed)  # validates reaches and replay files before any write
             rid = _run_id(cfg, sc.name, seed)
             runs.append(RunSpec(rid, cfg.experiment.name, sc, cfg, seed))
     return Plan(config.experiment.name, sweep or "none", tuple(runs), out_dir)

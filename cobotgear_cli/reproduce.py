@@ -52,40 +52,59 @@ def task_claims(summary: pd.DataFrame, free_drive: bool = True) -> list[ClaimRes
         sc = str(r["run_id"])
         avoid = float(r["time_avoid_type1_s"] + r["time_avoid_type2_s"])
         done = bool(r["reached_goal"]) and r["task_time_s"] == r["task_time_s"]
-        out += [
+        hits, env = int(r["collisions"]), int(r["env_collisions"])
+        extra = float(r["task_time_s"] - r["baseline_task_time_s"])
+        out.append(
             ClaimResult(
                 "T1",
                 sc,
-                int(r["collisions"]) == 0 and int(r["env_collisions"]) == 0,
-                f"{int(r['collisions'])} human, {int(r['env_collisions'])} scene "
-                f"contact events; min clearance {r['min_clearance_m'] * 1000:.0f} mm",
+                hits == 0 and env == 0,
+                f"{hits} human, {env} scene contact events; "
+                f"min clearance {r['min_clearance_m'] * 1000:.0f} mm",
                 float(r["min_clearance_m"]),
-            ),
+            )
+        )
+        out.append(
             ClaimResult(
                 "T2",
                 sc,
                 avoid > 0 and done,
                 f"{avoid:.1f} s in avoidance, task completed: {done}",
                 avoid,
-            ),
+            )
+        )
+        out.append(
             ClaimResult(
                 "T3",
                 sc,
-                float(r["task_time_s"]) > float(r["baseline_task_time_s"]),
+                extra > 0,
                 f"{r['task_time_s']:.1f} s with, {r['baseline_task_time_s']:.1f} s without",
-                float(r["task_time_s"] - r["baseline_task_time_s"]),
-            ),
-            ClaimResult(
-                "T4",
-                sc,
-                int(r["free_drive_entries"]) >= 1 and done,
-                f"{int(r['free_drive_entries'])} entries, {r['time_free_drive_s']:.1f} s "
-                "in free drive, then resumed"
-                if done
-                else "not resumed",
-                float(r["time_free_drive_s"]),
-            ),
-        ]
+                extra,
+            )
+        )
+        if free_drive:
+            entries = int(r["free_drive_entries"])
+            out.append(
+                ClaimResult(
+                    "T4",
+                    sc,
+                    entries >= 1 and done,
+                    f"{entries} entries, {r['time_free_drive_s']:.1f} s in free drive, "
+                    f"{'then resumed' if done else 'not resumed'}",
+                    float(r["time_free_drive_s"]),
+                )
+            )
+        if r["experiment"] == "pick-and-place":
+            n_r, n_h = float(r["objects_placed"]), float(r["human_objects_placed"])
+            out.append(
+                ClaimResult(
+                    "T5",
+                    sc,
+                    n_r == 4 and n_h == 4,
+                    f"robot {n_r:.0f}/4, person {n_h:.0f}/4 objects in their boxes",
+                    n_r,
+                )
+            )
     return out
 
 
@@ -242,6 +261,8 @@ The TCP loops A -> B -> C -> A three times while the hand (HTC Vive model) reach
 B-C and C-A sections and once straight at the TCP. Orange: the path without the human;
 green: with the human; red dots: avoidance active; blue: free drive.
 
+![Triangle scene](triangle/figures/scene.png)
+
 ![Fig. 7 equivalent](triangle/figures/fig7_paths_{rid}.png)
 
 ![Fig. 8 equivalent](triangle/figures/fig8_timeline_{rid}.png)
@@ -250,6 +271,11 @@ green: with the human; red dots: avoidance active; blue: free drive.
         rid = str(summaries["pick-and-place"]["run_id"].iloc[0])
         task_section += f"""
 ## Pick and place (paper section V, Fig. 10)
+
+The robot (suction tool) puts the green cubes and red cylinders into its box (blue) while
+the person (AntiLatency model) puts the brown cubes and black cylinders into theirs (grey).
+
+![Pick-and-place scene](pick-and-place/figures/scene.png)
 
 ![Fig. 10 equivalent](pick-and-place/figures/fig10_tcp_xyz_{rid}.png)
 """

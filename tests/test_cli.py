@@ -147,3 +147,39 @@ def test_figures_bad_dirs(tmp_path):
     r = runner.invoke(app, ["figures", str(tmp_path)])
     assert r.exit_code == 2 and "summary.csv" in r.output and "missing column" in r.output
     assert "Traceback" not in r.output
+
+
+def test_bad_replay_file_names_file_and_line(tmp_path):
+    bad = tmp_path / "walk.csv"
+    bad.write_text("t,x,y,z\n0,0,1.3,0.55\n0.5,0,x,0.55\n")
+    out = tmp_path / "o"
+    r = runner.invoke(
+        app,
+        [
+            "run",
+            "triangle",
+            "--set",
+            "human.motion=replay",
+            "--set",
+            f'human.replay_csv="{bad}"',
+            "--out",
+            str(out),
+        ],
+    )
+    assert r.exit_code == 2 and "walk.csv:3" in r.output and "Traceback" not in r.output
+    assert not out.exists()
+
+
+def test_too_fast_reach_exit_2(tmp_path):
+    r = runner.invoke(
+        app,
+        [
+            "run",
+            "triangle",
+            "--out",
+            str(tmp_path / "o"),
+            "--set",
+            "human.reaches=[{start_s=1.0, target=[0.0,0.8,0.55], duration_s=0.2, dwell_s=0.0}]",
+        ],
+    )
+    assert r.exit_code == 2 and "peak hand speed" in r.output
