@@ -139,14 +139,18 @@ def random_reaches(
     mean_interval_s: float,
     duration_s: tuple[float, float],
     dwell_s: tuple[float, float],
+    max_speed_mps: float = math.inf,
 ) -> list[tuple[float, Vec3, float, float]]:
-    """Reaches to uniform targets in a box, Poisson-spaced in time, from ``seed``."""
+    """Reaches to uniform targets in a box, Poisson-spaced in time, from ``seed``; a reach
+    is slowed down when its minimum-jerk peak speed would exceed ``max_speed_mps``."""
     rng = np.random.default_rng(seed)
     out: list[tuple[float, Vec3, float, float]] = []
     t = float(rng.exponential(mean_interval_s))
     while t < horizon_s:
         target = tuple(float(v) for v in rng.uniform(box_min, box_max))
         dur = float(rng.uniform(*duration_s))
+        dist = float(np.linalg.norm(np.subtract(target, rest)))
+        dur = max(dur, 1.875 * dist / max_speed_mps)
         dwell = float(rng.uniform(*dwell_s))
         out.append((t, target, dur, dwell))  # type: ignore[arg-type]
         t += 2.0 * dur + dwell + float(rng.exponential(mean_interval_s))

@@ -151,6 +151,7 @@ def human_motion(cfg: ExperimentConfig, scenario: Placement, seed: int) -> HandM
             r.mean_interval_s,
             (r.duration_min_s, r.duration_max_s),
             (r.dwell_min_s, r.dwell_max_s),
+            h.max_speed_mps,
         )
     try:
         motion = SegmentMotion(h.rest, reach_segments(h.rest, reaches), h.elbow_offset)
@@ -159,7 +160,7 @@ def human_motion(cfg: ExperimentConfig, scenario: Placement, seed: int) -> HandM
     peak = motion.peak_speed()
     if peak > h.max_speed_mps + 1e-9:
         raise ConfigError(
-            f"human.reaches: peak hand speed {peak:.2f} m/s exceeds human.max_speed_mps "
+            f"human.{h.motion}: peak hand speed {peak:.2f} m/s exceeds human.max_speed_mps "
             f"= {h.max_speed_mps} (minimum-jerk peak is 1.875 D/T)"
         )
     return motion
