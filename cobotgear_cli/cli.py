@@ -125,43 +125,32 @@ def _run_experiment(
     )
 
 
-@run_app.command("triangle")
-def run_triangle(
-    config: ConfigOpt = None,
-    set_: SetOpt = None,
-    seed: SeedOpt = None,
-    out: OutOpt = None,
-    workers: WorkersOpt = DEFAULT_WORKERS,
-    render: RenderOpt = False,
-) -> None:
-    """Section IV: the TCP loops A-B-C while a tracked hand reaches into the shared area."""
-    _run_experiment("triangle", config, _render(set_, render), seed, out, None, None, workers)
+RUN_COMMANDS = {
+    "point-to-point": "Section III: the TCP moves from start to goal past each hand placement.",
+    "triangle": "Section IV: the TCP loops A-B-C while a tracked hand reaches into the "
+    "shared area.",
+    "pick-and-place": "Section V: robot and person each move their four objects from a "
+    "shared rack to their box.",
+}
 
 
-@run_app.command("pick-and-place")
-def run_pick_and_place(
-    config: ConfigOpt = None,
-    set_: SetOpt = None,
-    seed: SeedOpt = None,
-    out: OutOpt = None,
-    workers: WorkersOpt = DEFAULT_WORKERS,
-    render: RenderOpt = False,
-) -> None:
-    """Section V: robot and person each move their four objects from a shared rack to a box."""
-    _run_experiment("pick-and-place", config, _render(set_, render), seed, out, None, None, workers)
+def _register_run(name: str, doc: str) -> None:
+    def command(
+        config: ConfigOpt = None,
+        set_: SetOpt = None,
+        seed: SeedOpt = None,
+        out: OutOpt = None,
+        workers: WorkersOpt = DEFAULT_WORKERS,
+        render: RenderOpt = False,
+    ) -> None:
+        _run_experiment(name, config, _render(set_, render), seed, out, None, None, workers)
+
+    command.__doc__ = doc
+    run_app.command(name)(command)
 
 
-@run_app.command("point-to-point")
-def run_point_to_point(
-    config: ConfigOpt = None,
-    set_: SetOpt = None,
-    seed: SeedOpt = None,
-    out: OutOpt = None,
-    workers: WorkersOpt = DEFAULT_WORKERS,
-    render: RenderOpt = False,
-) -> None:
-    """Section III: the TCP moves from start to goal past each hand placement."""
-    _run_experiment("point-to-point", config, _render(set_, render), seed, out, None, None, workers)
+for _name, _doc in RUN_COMMANDS.items():
+    _register_run(_name, _doc)
 
 
 def _render(sets: list[str] | None, render: bool) -> list[str]:
