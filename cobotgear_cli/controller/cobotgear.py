@@ -1,5 +1,6 @@
 """The paper's controller (section II-B): position control, two-type APF avoidance, and
-free drive, chosen by the behaviour tree of Fig. 2."""
+free drive, chosen by the behaviour tree of Fig. 2; wrapped in the safety layer that
+stops it on lost tracking (mode ``protective_stop``)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,11 @@ import math
 import numpy as np
 
 from cobotgear_cli.controller.blend import blend_velocity, blend_weight
-from cobotgear_cli.controller.joint_mapping import map_to_joints, orientation_error
+from cobotgear_cli.controller.joint_mapping import (
+    map_to_joints,
+    orientation_error,
+    singularity_scale,
+)
 from cobotgear_cli.controller.modes import Mode, ModeSelector
 from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.params import ControllerParams
@@ -33,6 +38,45 @@ def usable_hand(hand: HandEstimate | None, t_s: float, timeout_s: float) -> Vec3
     return p if finite(p) else None
 
 
+class HandGate:
+    """Rejects hand samples that imply a hand faster than ``gate_speed_mps`` relative to
+    the last accepted one; after ``gate_reacquire_s`` of rejections the new pose is
+    accepted (the hand, or the tracker's offset, really moved). Accepted samples age:
+    once the last one is older than the timeout, there is no usable hand."""
+
+    __slots__ = ("_p", "_rejected_since", "_stamp", "params")
+
+    def __init__(self, params: ControllerParams):
+        self.params = params
+        self.reset()
+
+    def reset(self) -> None:
+        self._p: Vec3 | None = None
+        self._stamp = -math.inf
+        self._rejected_since: float | None = None
+
+    def accept(self, hand: HandEstimate | None, t_s: float) -> Vec3 | None:
+        p = self.params
+        fresh = usable_hand(hand, t_s, p.hand_timeout_s)
+        if fresh is not None and hand is not None:
+            if self._p is None or hand.stamp_s <= self._stamp:
+                if self._p is None or hand.stamp_s > self._stamp:
+                    self._p, self._stamp = fresh, hand.stamp_s
+                return self._p if t_s - self._stamp <= p.hand_timeout_s else None
+            speed = norm(sub(fresh, self._p)) / (hand.stamp_s - self._stamp)
+            if speed <= p.gate_speed_mps:
+                self._p, self._stamp, self._rejected_since = fresh, hand.stamp_s, None
+                return fresh
+            if self._rejected_since is None:
+                self._rejected_since = t_s
+            if t_s - self._rejected_since >= p.gate_reacquire_s:
+                self._p, self._stamp, self._rejected_since = fresh, hand.stamp_s, None
+                return fresh
+        if self._p is not None and t_s - self._stamp <= p.hand_timeout_s:
+            return self._p
+        return None
+
+
 class CobotGearController:
     """Position controller + type-1/type-2 APF avoidance + free drive (paper, Fig. 2)."""
 
@@ -48,27 +92,62 @@ class CobotGearController:
             params.theta_obs_deg,
             params.type_hysteresis_deg,
         )
-        self._last_v: Vec3 = ZERO
-        self._base_ref: Vec3 | None = None
+        self.gate = HandGate(params)
         self._speed_limits = tuple(limits.speed_radps.tolist())
+        self._lower = tuple(limits.lower_rad.tolist())
+        self._upper = tuple(limits.upper_rad.tolist())
+        self.reset()
 
     def reset(self) -> None:
         self.selector.reset()
-        self._last_v = ZERO
-        self._base_ref = None
+        self.gate.reset()
+        self._last_v: Vec3 = ZERO
+        self._base_ref: Vec3 | None = None
+        self._last_dq = np.zeros(6)
+        self._lost_since: float | None = None
+        self._dq_at_loss = np.zeros(6)
+        self._last_t: float | None = None
 
-    def _stop(self, mode: Mode, d_ro: float) -> ControlOutput:
+    def _protective_stop(self, t_s: float) -> ControlOutput:
+        """Ramp the last joint command linearly to zero over ``stop_ramp_s``.
+
+        The command issued at a tick is held until the next one, so the ramp is evaluated
+        one control period ahead: the commands reach zero within ``stop_ramp_s`` of the
+        first tick without a usable hand.
+        """
+        period = t_s - self._last_t if self._last_t is not None else 0.0
+        if self._lost_since is None:
+            self._lost_since = t_s
+            self._dq_at_loss = self._last_dq.copy()
+        ramp = 1.0 - (t_s - self._lost_since + max(period, 0.0)) / self.params.stop_ramp_s
+        dq = self._dq_at_loss * max(ramp, 0.0)
+        if not np.isfinite(dq).all():
+            dq = np.zeros(6)
+        self._last_dq = dq
         self._last_v = ZERO
-        return ControlOutput(np.zeros(6), mode, np.zeros(3), d_ro, float("nan"), 0.0, 0.0, 0.0)
+        self._last_t = t_s
+        return ControlOutput(
+            dq, Mode.PROTECTIVE_STOP, ZERO, float("nan"), float("nan"), 0.0, 0.0, 0.0
+        )
+
+    def _zero(self, mode: Mode, d_ro: float, t_s: float) -> ControlOutput:
+        self._last_v = ZERO
+        self._last_dq = np.zeros(6)
+        self._last_t = t_s
+        return ControlOutput(np.zeros(6), mode, ZERO, d_ro, float("nan"), 0.0, 0.0, 0.0)
 
     def step(self, state: ControlState) -> ControlOutput:
         p = self.params
         robot = state.robot
-        hand = usable_hand(state.hand, state.t_s, p.hand_timeout_s)
+        t = state.t_s
+        hand = self.gate.accept(state.hand, t)
         tcp = v3(robot.tcp_in_base)
-        if hand is None or not finite(tcp) or not finite(robot.q):
+        q_list = robot.q.tolist()
+        if hand is None or not finite(tcp) or not finite(q_list):
             self.selector.select(None, 0.0)
-            return self._stop(Mode.PROTECTIVE_STOP, float("nan"))
+            self._base_ref = None
+            return self._protective_stop(t)
+        self._lost_since = None
 
         x_ro = sub(hand, tcp)
         d_ro = norm(x_ro)
@@ -90,7 +169,7 @@ class CobotGearController:
         elif p.angle_velocity == "commanded":
             v_cls = self._last_v
         else:
-            v_cls = v3(robot.tcp_velocity_in_base)
+            v_cls = v_r
         speed_cls = norm(v_cls)
         if speed_cls <= p.v_rest_mps:
             v_cls = v_pc
@@ -100,7 +179,7 @@ class CobotGearController:
         mode = self.selector.select(d_ro, cos_angle)
         if mode is Mode.FREE_DRIVE:
             self._base_ref = None
-            return self._stop(Mode.FREE_DRIVE, d_ro)
+            return self._zero(Mode.FREE_DRIVE, d_ro, t)
 
         weight = 0.0
         degenerate = False
@@ -130,24 +209,32 @@ class CobotGearController:
             scale(orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base), p.k_ori),
             p.omega_max_radps,
         )
+        extra = 1.0
+        w = robot.manipulability
+        if not (w >= p.singular_check_w):  # near a singularity (or w not finite)
+            extra = (
+                singularity_scale(
+                    robot.jacobian_in_base, p.singular_cond_slow, p.singular_cond_stop
+                )
+                if math.isfinite(w)
+                else 0.0
+            )
         cmd = map_to_joints(
             robot.jacobian_in_base,
             (*v, *omega),
             self._speed_limits,
             p.dls_lambda_max,
             p.dls_w0,
-            robot.manipulability,
+            w,
+            extra,
+            (q_list, self._lower, self._upper, p.joint_limit_margin_rad),
         )
-        v_out = scale(v, cmd.scale)
+        dq = cmd.dq_radps
+        total = cmd.scale
+        v_out = scale(v, total)
         self._last_v = v_out
+        self._last_dq = dq
+        self._last_t = t
         return ControlOutput(
-            cmd.dq_radps,
-            mode,
-            np.array(v_out),
-            d_ro,
-            cos_angle,
-            weight,
-            cmd.scale,
-            cmd.damping,
-            degenerate,
+            dq, mode, v_out, d_ro, cos_angle, weight, total, cmd.damping, degenerate
         )

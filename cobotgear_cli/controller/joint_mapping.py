@@ -90,6 +90,41 @@ def uniform_speed_scale(dq_radps: Sequence[float], limits_radps: Sequence[float]
 _FAILED = float("nan")
 
 
+def singularity_scale(jacobian: np.ndarray, cond_slow: float, cond_stop: float) -> float:
+    """MoveIt Servo's law: 1 below ``cond_slow``, 0 above ``cond_stop``, linear between."""
+    sv = np.linalg.svd(jacobian, compute_uv=False)
+    cond = float(sv[0] / sv[-1]) if sv[-1] > 0 else math.inf
+    if cond <= cond_slow:
+        return 1.0
+    if cond >= cond_stop or not math.isfinite(cond):
+        return 0.0
+    return 1.0 - (cond - cond_slow) / (cond_stop - cond_slow)
+
+
+def limit_margin_scale(
+    q_rad: Sequence[float],
+    dq_radps: Sequence[float],
+    lower: Sequence[float],
+    upper: Sequence[float],
+    margin_rad: float,
+) -> float:
+    """Largest uniform factor that slows every joint moving toward a limit linearly to a
+    stop ``margin_rad`` short of it (1 when none is inside its margin)."""
+    s = 1.0
+    if margin_rad <= 0.0:
+        return s
+    for q, d, lo, hi in zip(q_rad, dq_radps, lower, upper, strict=True):
+        if d > 0.0:
+            room = hi - margin_rad - q
+        elif d < 0.0:
+            room = q - (lo + margin_rad)
+        else:
+            continue
+        if room < margin_rad:
+            s = min(s, max(room, 0.0) / margin_rad)
+    return s
+
+
 def map_to_joints(
     jacobian: np.ndarray,
     twist: Sequence[float],
@@ -97,10 +132,14 @@ def map_to_joints(
     lambda_max: float,
     w0: float,
     manipulability: float,
+    extra_scale: float = 1.0,
+    position_limits: tuple[Sequence[float], Sequence[float], Sequence[float], float] | None = None,
 ) -> JointCommand:
     """DLS mapping then uniform scaling; a non-finite result becomes a zero command.
 
-    ``manipulability`` is |det J|, which sets the damping.
+    ``manipulability`` is |det J|, which sets the damping; ``extra_scale`` in [0, 1] is a
+    further uniform factor (singularity slowing); ``position_limits`` = (q, lower, upper,
+    margin) adds the joint-limit factor of :func:`limit_margin_scale`.
     """
     w = manipulability
     lam2 = damping(w, lambda_max, w0) if math.isfinite(w) else lambda_max * lambda_max
@@ -112,7 +151,24 @@ def map_to_joints(
     if not all(map(math.isfinite, dq)):
         return JointCommand(np.zeros(6), lam2, 0.0, w)
     lim = limits_radps.tolist() if hasattr(limits_radps, "tolist") else limits_radps
-    s = uniform_speed_scale(dq, lim)
+    ratio = 1.0  # one pass: the speed-limit ratio and the joint-limit room factor
+    room_factor = 1.0
+    if position_limits is None:
+        for d, li in zip(dq, lim, strict=True):
+            r = abs(d) / li
+            if r > ratio:
+                ratio = r
+    else:
+        q, lower, upper, margin = position_limits
+        for d, li, qi, lo, hi in zip(dq, lim, q, lower, upper, strict=True):
+            r = abs(d) / li
+            if r > ratio:
+                ratio = r
+            if margin > 0.0 and d != 0.0:
+                room = (hi - margin - qi) if d > 0.0 else (qi - lo - margin)
+                if room < margin:
+                    room_factor = min(room_factor, max(room, 0.0) / margin)
+    s = room_factor * min(max(extra_scale, 0.0), 1.0) / ratio
     # Rounding can leave |s dq_i| a hair above its limit: clip as the last word.
     out = [min(max(d * s, -li), li) for d, li in zip(dq, lim, strict=True)]
     return JointCommand(np.array(out), lam2, s, w)

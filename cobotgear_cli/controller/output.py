@@ -18,7 +18,7 @@ class ControlOutput(NamedTuple):
 
     dq_radps: np.ndarray
     mode: Mode
-    v_cmd_in_base: np.ndarray
+    v_cmd_in_base: tuple[float, float, float]
     d_ro_m: float
     cos_angle: float
     blend_weight: float

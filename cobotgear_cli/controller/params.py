@@ -87,6 +87,27 @@ class ControllerParams(BaseModel):
     hand_timeout_s: float = Field(
         0.1, gt=0.0, le=10.0, description="hand samples older than this count as lost, s"
     )
+    stop_ramp_s: float = Field(
+        0.2, gt=0.0, le=5.0, description="protective stop: joint speeds ramp to zero in this"
+    )
+    gate_speed_mps: float = Field(
+        3.0, gt=0.0, le=100.0, description="hand samples implying a faster hand are rejected"
+    )
+    gate_reacquire_s: float = Field(
+        0.5, gt=0.0, le=60.0, description="after this long of rejections, accept the new pose"
+    )
+    singular_cond_slow: float = Field(
+        17.0, gt=1.0, le=1e6, description="condition number of J where slowing starts"
+    )
+    singular_cond_stop: float = Field(
+        90.0, gt=1.0, le=1e6, description="condition number of J where motion stops"
+    )
+    singular_check_w: float = Field(
+        0.05, ge=0.0, le=10.0, description="|det J| below which the condition number is checked"
+    )
+    joint_limit_margin_rad: float = Field(
+        0.1, ge=0.0, le=1.0, description="joints slow to a stop this far from their limits"
+    )
     dls_w0: float = Field(
         0.01, gt=0.0, le=1.0, description="manipulability below which damping starts"
     )
@@ -101,6 +122,8 @@ class ControllerParams(BaseModel):
             raise ValueError(f"d_dct ({self.d_dct} m) must be greater than d_act ({self.d_act} m)")
         if self.type_hysteresis_deg >= min(self.theta_obs_deg, 180.0 - self.theta_obs_deg):
             raise ValueError("type_hysteresis_deg must be below theta_obs_deg and 180 - theta")
+        if self.singular_cond_stop <= self.singular_cond_slow:
+            raise ValueError("singular_cond_stop must be greater than singular_cond_slow")
         if self.d_at <= self.d_act:
             raise ValueError(f"d_at ({self.d_at} m) must be greater than d_act ({self.d_act} m)")
         return self

@@ -43,7 +43,7 @@ def test_far_hand_is_position_control_toward_goal():
     out = c.step(make_state(Q0, np.zeros(6), (0.0, -1.0, 0.7)))
     assert out.mode is Mode.POSITION
     tcp = MODEL.kinematics(Q0).tcp_in_base
-    assert float(out.v_cmd_in_base @ (GOAL - tcp)) > 0.0
+    assert float(np.dot(out.v_cmd_in_base, GOAL - tcp)) > 0.0
 
 
 def test_hand_at_tcp_is_free_drive_with_zero_command():
@@ -130,6 +130,6 @@ def test_latched_base_reference_is_kept_through_an_episode():
     c.step(make_state(Q0, np.zeros(6), tcp + np.array([0.12, 0.0, 0.0])))
     ref = c._base_ref
     assert ref is not None and np.allclose(ref, (-tcp[0], -tcp[1], 0.0))  # base axis
-    # leaving the zone forgets it
-    c.step(make_state(Q0, np.zeros(6), tcp + np.array([0.0, -1.0, 0.0])))
+    # leaving the zone forgets it (the hand moves 0.23 m in 0.1 s: under the jump gate)
+    c.step(make_state(Q0, np.zeros(6), tcp + np.array([0.35, 0.0, 0.0]), t=0.1, stamp=0.1))
     assert c._base_ref is None

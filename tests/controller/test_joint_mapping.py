@@ -72,3 +72,33 @@ def test_orientation_error_hand_computed():
     assert np.allclose(orientation_error(rz, rz), (0, 0, 0))
     rx = np.diag([1.0, -1.0, -1.0])  # 180 degrees about x
     assert np.allclose(np.abs(orientation_error(np.eye(3), rx)), (np.pi, 0, 0))
+
+
+@given(
+    st.lists(st.floats(-3, 3), min_size=6, max_size=6),
+    st.lists(st.floats(-6.2, 6.2), min_size=6, max_size=6),
+)
+def test_joint_limit_margin_in_mapping_matches_reference(tw, q):
+    from cobotgear_cli.controller.joint_mapping import limit_margin_scale
+
+    j = np.eye(6)
+    lo, hi = [-6.28] * 6, [6.28] * 6
+    free = map_to_joints(j, np.array(tw), LIM, 0.05, 0.01, 1.0)
+    lim = map_to_joints(j, np.array(tw), LIM, 0.05, 0.01, 1.0, 1.0, (q, lo, hi, 0.1))
+    ref = limit_margin_scale(q, free.dq_radps.tolist(), lo, hi, 0.1)
+    assert np.allclose(lim.dq_radps, free.dq_radps * ref, atol=1e-12)
+
+
+def test_joint_stops_short_of_its_limit():
+    j = np.eye(6)
+    q = [6.28 - 0.15, 0, 0, 0, 0, 0]  # 5 cm of the 0.1 rad margin left
+    cmd = map_to_joints(j, np.array([1.0, 0, 0, 0, 0, 0]), LIM, 0.05, 0.01, 1.0, 1.0,
+                        (q, [-6.28] * 6, [6.28] * 6, 0.1))
+    assert np.isclose(cmd.dq_radps[0], 0.5)
+    q[0] = 6.28 - 0.1
+    cmd = map_to_joints(j, np.array([1.0, 0, 0, 0, 0, 0]), LIM, 0.05, 0.01, 1.0, 1.0,
+                        (q, [-6.28] * 6, [6.28] * 6, 0.1))
+    assert cmd.dq_radps[0] == 0.0
+    away = map_to_joints(j, np.array([-1.0, 0, 0, 0, 0, 0]), LIM, 0.05, 0.01, 1.0, 1.0,
+                         (q, [-6.28] * 6, [6.28] * 6, 0.1))
+    assert away.dq_radps[0] == -1.0  # moving away from the limit is free
