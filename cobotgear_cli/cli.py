@@ -250,6 +250,22 @@ def reproduce(
 
 
 @app.command()
+def faults(
+    out: Annotated[Path, typer.Option("--out", help="output directory")] = Path("results/faults"),
+    workers: WorkersOpt = DEFAULT_WORKERS,
+) -> None:
+    """Run every tracking-fault type on the triangle task and tabulate the safe stops."""
+    from cobotgear_cli.fault_matrix import run_faults
+
+    try:
+        df = run_faults(out, workers)
+    except CobotGearError as exc:
+        _fail(exc)
+    typer.echo(df.to_string(index=False, float_format=lambda v: f"{v:.4f}"))
+    typer.echo(f"wrote {out}/faults.csv and {out}/faults.md")
+
+
+@app.command()
 def bench(
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
     repeats: Annotated[int, typer.Option("--repeats", min=100, help="timed samples")] = 2000,

@@ -18,6 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.errors import ConfigError
+from cobotgear_cli.sim.faults import FaultsConfig
 from cobotgear_cli.sim.tracker import TrackerConfig
 
 Vec3 = tuple[float, float, float]
@@ -247,6 +248,7 @@ class ExperimentConfig(_Model):
     human: HumanConfig
     tracker: TrackerConfig = TrackerConfig()
     scene: SceneConfig = SceneConfig()
+    faults: FaultsConfig = FaultsConfig()
     sweeps: SweepsConfig = SweepsConfig()
 
     def to_toml(self) -> str:

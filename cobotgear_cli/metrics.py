@@ -6,6 +6,7 @@ from dataclasses import asdict, dataclass
 from itertools import pairwise
 
 import numpy as np
+import pandas as pd
 
 from cobotgear_cli.arrival import arrival_time
 from cobotgear_cli.controller import Mode
@@ -52,6 +53,9 @@ class RunSummary:
     collisions: int = 0
     env_collisions: int = 0
     free_drive_entries: int = 0
+    faults_injected: int = 0
+    protective_stops: int = 0
+    max_tcp_speed_lost_mps: float = float("nan")
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -129,7 +133,30 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         collisions=outcome.contact_events,
         env_collisions=outcome.env_contact_events,
         free_drive_entries=sum(b == Mode.FREE_DRIVE.value and a != b for a, b in pairwise(modes)),
+        faults_injected=outcome.faults_injected,
+        protective_stops=sum(
+            b == Mode.PROTECTIVE_STOP.value and a != b for a, b in pairwise(["", *modes])
+        ),
+        max_tcp_speed_lost_mps=max_speed_while_lost(tr, cfg.controller.stop_ramp_s + period),
     )
+
+
+def max_speed_while_lost(trace: pd.DataFrame, stop_bound_s: float) -> float:
+    """The largest TCP speed (m/s) in protective stop, counted from ``stop_bound_s`` after
+    each stop began (the documented deceleration time); NaN when never stopped that long."""
+    t = trace["t"].to_numpy()
+    lost = (trace["mode"] == Mode.PROTECTIVE_STOP.value).to_numpy()
+    speed = trace["tcp_speed"].to_numpy()
+    best = float("nan")
+    start = None
+    for i, flag in enumerate(lost):
+        if flag and start is None:
+            start = t[i]
+        elif not flag:
+            start = None
+        if flag and start is not None and t[i] >= start + stop_bound_s - 1e-9:
+            best = speed[i] if best != best else max(best, float(speed[i]))
+    return best
 
 
 def _num(v: int | None) -> float:

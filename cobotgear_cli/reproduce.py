@@ -216,6 +216,13 @@ def run_reproduce(
     tasks = [name for name in ("triangle", "pick-and-place") if experiment_path(name).is_file()]
     for name in tasks:
         summaries[name] = run(name, plan(load_config(name), out / name))
+    fault_md = ""
+    if "triangle" in tasks:
+        from cobotgear_cli.fault_matrix import faults_markdown, run_faults
+
+        if progress:
+            progress("faults", 0, 1)
+        fault_md = faults_markdown(run_faults(out / "faults", workers))
     for d in ("sweep-theta_obs", "sweep-d_at", *tasks):
         draw_all(out / d)
     t_claims = [
@@ -285,6 +292,17 @@ the person (AntiLatency model) puts the brown cubes and black cylinders into the
 
 {task_markdown(t_claims)}
 """
+    if fault_md:
+        task_section += f"""
+## Fault matrix (`cobotgear faults`): tracking faults on the triangle task
+
+Each fault is injected from 3.5 s to 5.0 s of lap 1 while the hand reaches into the B-C
+section. On lost tracking the controller ramps its joint command to zero within
+`controller.stop_ramp_s` = 0.2 s (mode `protective_stop`) and stays stopped until fresh,
+plausible data arrives; `max_tcp_speed_lost_mps` is measured from 0.3 s after each stop
+began (ramp plus one control period). Details: `faults/faults.csv`, docs/safety.md.
+
+{fault_md}"""
     readme_text = f"""# Results
 
 Everything in this directory was written by `cobotgear reproduce --out {out}`

@@ -39,10 +39,11 @@ def usable_hand(hand: HandEstimate | None, t_s: float, timeout_s: float) -> Vec3
 
 
 class HandGate:
-    """Rejects hand samples that imply a hand faster than ``gate_speed_mps`` relative to
-    the last accepted one; after ``gate_reacquire_s`` of rejections the new pose is
-    accepted (the hand, or the tracker's offset, really moved). Accepted samples age:
-    once the last one is older than the timeout, there is no usable hand."""
+    """Rejects hand samples farther from the last accepted one than a hand moving at
+    ``gate_speed_mps`` could have gone, plus ``gate_noise_m``. After ``gate_reacquire_s``
+    of rejections the new pose is accepted (the hand, or the tracker's offset, really
+    moved). Accepted samples age: once the last one is older than the timeout, there is
+    no usable hand."""
 
     __slots__ = ("_p", "_rejected_since", "_stamp", "params")
 
@@ -63,8 +64,8 @@ class HandGate:
                 if self._p is None or hand.stamp_s > self._stamp:
                     self._p, self._stamp = fresh, hand.stamp_s
                 return self._p if t_s - self._stamp <= p.hand_timeout_s else None
-            speed = norm(sub(fresh, self._p)) / (hand.stamp_s - self._stamp)
-            if speed <= p.gate_speed_mps:
+            jump = norm(sub(fresh, self._p))
+            if jump <= p.gate_speed_mps * (hand.stamp_s - self._stamp) + p.gate_noise_m:
                 self._p, self._stamp, self._rejected_since = fresh, hand.stamp_s, None
                 return fresh
             if self._rejected_since is None:

@@ -91,7 +91,13 @@ class ControllerParams(BaseModel):
         0.2, gt=0.0, le=5.0, description="protective stop: joint speeds ramp to zero in this"
     )
     gate_speed_mps: float = Field(
-        3.0, gt=0.0, le=100.0, description="hand samples implying a faster hand are rejected"
+        2.0,
+        gt=0.0,
+        le=100.0,
+        description="hand samples implying a faster hand are rejected (ISO 13855: 2.0 m/s)",
+    )
+    gate_noise_m: float = Field(
+        0.03, ge=0.0, le=1.0, description="tracker noise allowed on top of the speed gate, m"
     )
     gate_reacquire_s: float = Field(
         0.5, gt=0.0, le=60.0, description="after this long of rejections, accept the new pose"

@@ -28,6 +28,7 @@ from cobotgear_cli.controller import (
 from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.pick_place import TaskPlan, human_plan, robot_plan
 from cobotgear_cli.robot.model import UR10Model
+from cobotgear_cli.sim.faults import FaultyTracker
 from cobotgear_cli.sim.human import (
     HandMotion,
     SegmentMotion,
@@ -53,6 +54,7 @@ TRACE_COLUMNS = (
     + ["tcp_x", "tcp_y", "tcp_z", "goal_x", "goal_y", "goal_z"]
     + ["hand_x", "hand_y", "hand_z", "hand_meas_x", "hand_meas_y", "hand_meas_z"]
     + ["d_ro", "clearance", "contact", "v_cmd_x", "v_cmd_y", "v_cmd_z", "blend_weight"]
+    + ["tcp_speed"]
 )
 
 
@@ -89,6 +91,7 @@ class RunOutcome:
     human_objects_placed: int | None = None
     frames: tuple[np.ndarray, ...] = ()
     snapshot: np.ndarray | None = None
+    faults_injected: int = 0
 
 
 @lru_cache(maxsize=4)
@@ -206,6 +209,8 @@ def simulate(
         hand = StaticHand(FAR_AWAY_IN_BASE, cfg.human.elbow_offset)
     if tracker is None:
         tracker = make_tracker(cfg.tracker)
+        if cfg.faults.any:
+            tracker = FaultyTracker(tracker, cfg.faults)
     tracker.reset(spec.seed)
     if push is None:
         push = human_push(cfg)
@@ -353,6 +358,7 @@ def simulate(
                     int(check_contacts and world.hand_in_contact()),
                     *out_v,
                     weight,
+                    float(np.linalg.norm(kin.jacobian_in_base[:3] @ dq)),
                 ]
             )
         if n_frame and step % n_frame == 0:
@@ -409,4 +415,5 @@ def simulate(
         human_objects_placed=placed[1],
         frames=tuple(frames),
         snapshot=snap,
+        faults_injected=getattr(tracker, "injected_ticks", 0),
     )

@@ -92,13 +92,37 @@ def test_joint_limit_margin_in_mapping_matches_reference(tw, q):
 def test_joint_stops_short_of_its_limit():
     j = np.eye(6)
     q = [6.28 - 0.15, 0, 0, 0, 0, 0]  # 5 cm of the 0.1 rad margin left
-    cmd = map_to_joints(j, np.array([1.0, 0, 0, 0, 0, 0]), LIM, 0.05, 0.01, 1.0, 1.0,
-                        (q, [-6.28] * 6, [6.28] * 6, 0.1))
+    cmd = map_to_joints(
+        j,
+        np.array([1.0, 0, 0, 0, 0, 0]),
+        LIM,
+        0.05,
+        0.01,
+        1.0,
+        1.0,
+        (q, [-6.28] * 6, [6.28] * 6, 0.1),
+    )
     assert np.isclose(cmd.dq_radps[0], 0.5)
     q[0] = 6.28 - 0.1
-    cmd = map_to_joints(j, np.array([1.0, 0, 0, 0, 0, 0]), LIM, 0.05, 0.01, 1.0, 1.0,
-                        (q, [-6.28] * 6, [6.28] * 6, 0.1))
+    cmd = map_to_joints(
+        j,
+        np.array([1.0, 0, 0, 0, 0, 0]),
+        LIM,
+        0.05,
+        0.01,
+        1.0,
+        1.0,
+        (q, [-6.28] * 6, [6.28] * 6, 0.1),
+    )
     assert cmd.dq_radps[0] == 0.0
-    away = map_to_joints(j, np.array([-1.0, 0, 0, 0, 0, 0]), LIM, 0.05, 0.01, 1.0, 1.0,
-                         (q, [-6.28] * 6, [6.28] * 6, 0.1))
+    away = map_to_joints(
+        j,
+        np.array([-1.0, 0, 0, 0, 0, 0]),
+        LIM,
+        0.05,
+        0.01,
+        1.0,
+        1.0,
+        (q, [-6.28] * 6, [6.28] * 6, 0.1),
+    )
     assert away.dq_radps[0] == -1.0  # moving away from the limit is free
