@@ -35,6 +35,9 @@ SetOpt = Annotated[
 ]
 SeedOpt = Annotated[int | None, typer.Option("--seed", help="seed (default: the config's)")]
 OutOpt = Annotated[Path | None, typer.Option("--out", help="output directory")]
+ResumeOpt = Annotated[
+    bool, typer.Option("--resume", help="keep the runs already finished in --out, do the rest")
+]
 RenderOpt = Annotated[
     bool,
     typer.Option("--render", help="write runs/<id>/animation.gif (TinyRenderer, 4 frames/s)"),
@@ -76,9 +79,10 @@ def _run_experiment(
     sweep: str | None,
     values: list[float] | None,
     workers: int,
+    resume: bool = False,
 ) -> None:
     from cobotgear_cli.config import load_config
-    from cobotgear_cli.experiment import execute, plan
+    from cobotgear_cli.experiment import RunInterrupted, execute, finished_rows, plan
     from cobotgear_cli.figures import draw_all
 
     t0 = time.perf_counter()
@@ -89,11 +93,19 @@ def _run_experiment(
     except CobotGearError as exc:
         _fail(exc)
     label = f"{p.experiment} {'sweep ' + sweep if sweep else 'run'}"
+    todo = len(p.runs) - (len(finished_rows(p)) if resume else 0)
     try:
-        with typer.progressbar(length=len(p.runs), label=label, file=sys.stderr) as bar:
-            result = execute(p, workers=workers, on_done=lambda _s: bar.update(1))
+        with typer.progressbar(length=todo, label=label, file=sys.stderr) as bar:
+            result = execute(p, workers=workers, on_done=lambda _s: bar.update(1), resume=resume)
     except CobotGearError as exc:
         _fail(exc)
+    except RunInterrupted as exc:
+        typer.secho(
+            f"{exc}; summary.csv lists them. Re-run the same command with --resume to finish.",
+            fg=typer.colors.YELLOW,
+            err=True,
+        )
+        raise typer.Exit(130) from None
     figs = draw_all(p.out_dir)
     df = result.summary
     cols = [
@@ -142,8 +154,9 @@ def _register_run(name: str, doc: str) -> None:
         out: OutOpt = None,
         workers: WorkersOpt = DEFAULT_WORKERS,
         render: RenderOpt = False,
+        resume: ResumeOpt = False,
     ) -> None:
-        _run_experiment(name, config, _render(set_, render), seed, out, None, None, workers)
+        _run_experiment(name, config, _render(set_, render), seed, out, None, None, workers, resume)
 
     command.__doc__ = doc
     run_app.command(name)(command)
@@ -177,13 +190,14 @@ def sweep(
     seed: SeedOpt = None,
     out: OutOpt = None,
     workers: WorkersOpt = DEFAULT_WORKERS,
+    resume: ResumeOpt = False,
 ) -> None:
     """Experiments 1 and 2: sweep theta_OBS (deg) or d_AT (m) over both hand placements."""
     try:
         vals = _parse_values(values)
     except CobotGearError as exc:
         _fail(exc)
-    _run_experiment("point-to-point", config, set_, seed, out, param, vals, workers)
+    _run_experiment("point-to-point", config, set_, seed, out, param, vals, workers, resume)
 
 
 @app.command()

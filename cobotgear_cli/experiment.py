@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,14 +41,15 @@ class Plan:
 
 @dataclass(frozen=True, slots=True)
 class ExperimentResult:
-    """What ``execute`` produced."""
+    """What ``execute`` produced: the runs simulated now, and every row of summary.csv."""
 
     plan: Plan
     summaries: tuple[RunSummary, ...]
+    rows: tuple[dict, ...] = ()
 
     @property
     def summary(self) -> pd.DataFrame:
-        return pd.DataFrame([s.as_row() for s in self.summaries])
+        return pd.DataFrame(list(self.rows) or [s.as_row() for s in self.summaries])
 
 
 def _run_id(cfg: ExperimentConfig, scenario: str, seed: int) -> str:
@@ -119,13 +121,52 @@ def _meta(spec: RunSpec, sweep: str, extra: dict) -> dict:
     }
 
 
+class RunInterrupted(Exception):
+    """Ctrl-C during ``execute``: the finished runs and ``summary.csv`` are on disk."""
+
+    def __init__(self, finished: int, total: int, out_dir: Path):
+        super().__init__(f"interrupted: {finished} of {total} runs finished in {out_dir}")
+        self.finished, self.total, self.out_dir = finished, total, out_dir
+
+
+def finished_rows(p: Plan) -> dict[str, dict]:
+    """Rows of ``summary.csv`` for runs of this plan whose trace and meta are on disk."""
+    path = p.out_dir / "summary.csv"
+    if not path.is_file():
+        return {}
+    try:
+        df = pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError):
+        return {}
+    if "run_id" not in df.columns:
+        return {}
+    wanted = {s.run_id for s in p.runs}
+    rows = {}
+    for row in df.to_dict("records"):
+        rid = str(row["run_id"])
+        run = p.out_dir / "runs" / rid
+        if rid in wanted and (run / "trace.csv").is_file() and (run / "meta.json").is_file():
+            rows[rid] = row
+    return rows
+
+
 def execute(
-    p: Plan, workers: int = 1, on_done: Callable[[RunSummary], None] | None = None
+    p: Plan,
+    workers: int = 1,
+    on_done: Callable[[RunSummary], None] | None = None,
+    resume: bool = False,
 ) -> ExperimentResult:
-    """Simulate every run of the plan and write the output contract under ``p.out_dir``."""
+    """Simulate every run of the plan and write the output contract under ``p.out_dir``.
+
+    With ``resume``, runs already finished in ``p.out_dir`` (listed in its summary.csv,
+    with their trace and meta) are kept and not simulated again. Ctrl-C raises
+    :class:`RunInterrupted` after the finished runs are saved.
+    """
     out = p.out_dir
-    done: dict[str, RunSummary] = {}
+    rows: dict[str, dict] = finished_rows(p) if resume else {}
+    new: list[RunSummary] = []
     order = {s.run_id: i for i, s in enumerate(p.runs)}
+    todo = [spec for spec in p.runs if spec.run_id not in rows]
 
     def write(spec: RunSpec, summary: RunSummary, trace: pd.DataFrame, extra: dict) -> None:
         summary = _with_sweep(summary, p.sweep)
@@ -143,19 +184,27 @@ def execute(
             if "snapshot" in extra:
                 save_png(out / "figures" / "scene.png", extra["snapshot"])
         write_json(run_dir / "meta.json", _meta(spec, p.sweep, extra))
-        done[spec.run_id] = summary
-        rows = sorted(done.values(), key=lambda s: order[s.run_id])
-        atomic_write_csv(out / "summary.csv", pd.DataFrame([r.as_row() for r in rows]))
+        rows[spec.run_id] = summary.as_row()
+        new.append(summary)
+        _write_summary(out, rows, order)
         if on_done is not None:
             on_done(summary)
 
-    if workers <= 1 or len(p.runs) <= 1:
-        for spec in p.runs:
-            write(spec, *_simulate_one(spec))
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as ex:
-            for spec, res in zip(p.runs, ex.map(_simulate_one, p.runs), strict=True):
-                write(spec, *res)
+    try:
+        if workers <= 1 or len(todo) <= 1:
+            for spec in todo:
+                write(spec, *_simulate_one(spec))
+        else:
+            ex = ProcessPoolExecutor(max_workers=workers)
+            try:
+                for spec, res in zip(todo, ex.map(_simulate_one, todo), strict=True):
+                    write(spec, *res)
+            finally:
+                ex.shutdown(wait=False, cancel_futures=True)
+    except (KeyboardInterrupt, BrokenProcessPool):
+        raise RunInterrupted(len(rows), len(p.runs), out) from None
+    if not todo and rows:
+        _write_summary(out, rows, order)
     write_json(
         out / "experiment.json",
         {
@@ -166,8 +215,16 @@ def execute(
             "git_commit": git_commit(),
         },
     )
-    rows = tuple(sorted(done.values(), key=lambda s: order[s.run_id]))
-    return ExperimentResult(p, rows)
+    return ExperimentResult(
+        p,
+        tuple(sorted(new, key=lambda s: order[s.run_id])),
+        tuple(rows[k] for k in sorted(rows, key=order.__getitem__)),
+    )
+
+
+def _write_summary(out: Path, rows: dict[str, dict], order: dict[str, int]) -> None:
+    ordered = [rows[k] for k in sorted(rows, key=order.__getitem__)]
+    atomic_write_csv(out / "summary.csv", pd.DataFrame(ordered))
 
 
 def _with_sweep(s: RunSummary, sweep: str) -> RunSummary:

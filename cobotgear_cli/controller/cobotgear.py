@@ -121,7 +121,7 @@ class CobotGearController:
             self._lost_since = t_s
             self._dq_at_loss = self._last_dq.copy()
         ramp = 1.0 - (t_s - self._lost_since + max(period, 0.0)) / self.params.stop_ramp_s
-        dq = self._dq_at_loss * max(ramp, 0.0)
+        dq = self._dq_at_loss * ramp if ramp > 1e-9 else np.zeros(6)
         if not np.isfinite(dq).all():
             dq = np.zeros(6)
         self._last_dq = dq

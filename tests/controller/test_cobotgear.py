@@ -133,3 +133,52 @@ def test_latched_base_reference_is_kept_through_an_episode():
     # leaving the zone forgets it (the hand moves 0.23 m in 0.1 s: under the jump gate)
     c.step(make_state(Q0, np.zeros(6), tcp + np.array([0.35, 0.0, 0.0]), t=0.1, stamp=0.1))
     assert c._base_ref is None
+
+
+def test_protective_stop_ramps_to_zero_and_resumes():
+    p = ControllerParams(stop_ramp_s=0.2)
+    c = CobotGearController(p, LIMITS)
+    far = (0.0, -1.0, 0.7)
+    moving = c.step(make_state(Q0, np.zeros(6), far, t=0.0, stamp=0.0))
+    assert np.abs(moving.dq_radps).max() > 0
+    # an invalid sample: the last good one (0.1 s old) is still within the timeout
+    held = c.step(make_state(Q0, np.zeros(6), far, t=0.1, stamp=0.1, valid=False))
+    assert held.mode is Mode.POSITION
+    moving = held
+    lost1 = c.step(make_state(Q0, np.zeros(6), far, t=0.2, stamp=0.2, valid=False))
+    lost2 = c.step(make_state(Q0, np.zeros(6), far, t=0.3, stamp=0.3, valid=False))
+    lost3 = c.step(make_state(Q0, np.zeros(6), far, t=0.4, stamp=0.4, valid=False))
+    assert lost1.mode is Mode.PROTECTIVE_STOP
+    assert np.allclose(lost1.dq_radps, 0.5 * moving.dq_radps)  # half way down the ramp
+    assert np.all(lost2.dq_radps == 0.0) and np.all(lost3.dq_radps == 0.0)
+    back = c.step(make_state(Q0, np.zeros(6), far, t=0.5, stamp=0.5))
+    assert back.mode is Mode.POSITION and np.abs(back.dq_radps).max() > 0
+
+
+def test_jump_gate_rejects_implausible_samples_then_reacquires():
+    from cobotgear_cli.controller.cobotgear import HandGate
+
+    g = HandGate(
+        ControllerParams(
+            gate_speed_mps=2.0, gate_noise_m=0.03, gate_reacquire_s=0.5, hand_timeout_s=0.1
+        )
+    )
+    est = lambda p, t: HandEstimate(np.array(p), t)  # noqa: E731
+    assert g.accept(est((0.0, 1.0, 0.5), 0.0), 0.0) == (0.0, 1.0, 0.5)
+    assert g.accept(est((0.1, 1.0, 0.5), 0.1), 0.1) == (0.1, 1.0, 0.5)  # 1 m/s: plausible
+    # an 80 cm jump (8 m/s over 0.1 s): rejected, the last good sample used while fresh
+    assert g.accept(est((0.9, 1.0, 0.5), 0.2), 0.2) == (0.1, 1.0, 0.5)
+    assert g.accept(est((0.9, 1.0, 0.5), 0.3), 0.3) is None  # the good one is now stale
+    assert g.accept(est((0.9, 1.0, 0.5), 0.7), 0.7) == (0.9, 1.0, 0.5)  # reacquired
+    assert g.accept(est((np.nan, 1.0, 0.5), 0.75), 0.75) == (0.9, 1.0, 0.5)  # NaN rejected
+
+
+def test_singularity_scale_thresholds():
+    from cobotgear_cli.controller.joint_mapping import singularity_scale
+
+    assert singularity_scale(np.eye(6), 17.0, 90.0) == 1.0
+    j = np.eye(6)
+    j[5, 5] = 1 / 53.5  # condition number 53.5: half way between 17 and 90
+    assert np.isclose(singularity_scale(j, 17.0, 90.0), 0.5)
+    j[5, 5] = 1e-3
+    assert singularity_scale(j, 17.0, 90.0) == 0.0
