@@ -119,3 +119,34 @@ def test_fuzz_set_is_clean_error_or_valid_config(key, value):
     assert c.d_dct > c.d_act > 0 and 0 < c.theta_obs_deg < 180
     for v in (c.d_at, c.v_max, c.k_ca1, *cfg.task.start):
         assert math.isfinite(v)
+
+
+scalars = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-5, 5),
+                    st.booleans(), st.text(max_size=6))
+tables = st.recursive(
+    st.dictionaries(st.sampled_from(["d_at", "theta_obs_deg", "start", "x", "name", "motion",
+                                     "radius_m", "laps", "dropouts", "start_s", "end_s"]),
+                    scalars | st.lists(scalars, max_size=4), max_size=4),
+    lambda children: st.dictionaries(
+        st.sampled_from(["controller", "task", "human", "faults", "sim", "tracker", "extra"]),
+        children, max_size=4),
+    max_leaves=12,
+)
+
+
+@settings(max_examples=200, deadline=None)
+@given(tables)
+def test_fuzz_config_documents_clean_error_or_valid(doc):
+    data = {"experiment": {"name": "fuzz"}, "human": {"position": [0.0, 0.8, 0.7]}}
+    for k, v in doc.items():
+        if isinstance(v, dict) and isinstance(data.get(k), dict):
+            data[k] = {**data[k], **v}
+        else:
+            data[k] = v
+    try:
+        cfg = config_from_dict(data, "fuzz.toml")
+    except ConfigError as exc:
+        msg = str(exc)
+        assert msg.startswith("fuzz.toml") and "\n" not in msg
+        return
+    assert cfg.controller.d_dct > cfg.controller.d_act
