@@ -330,8 +330,10 @@ directions (`family/`).
 Per-placement numbers: `claims.csv`; per-run numbers: `*/summary.csv`.
 {task_section}"""
     atomic_write_text(out / "README.md", readme_text)
-    _update_block(
-        readme or Path("README.md"),
-        f"{table}\n\nGains: {gains}. Measured by `make reproduce-figures` ({wall:.1f} s).",
-    )
+    block = f"{table}\n\nGains: {gains}. Measured by `make reproduce-figures` ({wall:.1f} s)."
+    if t_claims:
+        block += f"\n\nSections IV and V (human in the loop):\n\n{task_markdown(t_claims)}"
+    if fault_md:
+        block += f"\n\nTracking faults on the triangle task (`cobotgear faults`):\n\n{fault_md}"
+    _update_block(readme or Path("README.md"), block)
     return ReproduceResult(tuple(claims), wall, out, tuple(t_claims))

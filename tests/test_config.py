@@ -121,15 +121,37 @@ def test_fuzz_set_is_clean_error_or_valid_config(key, value):
         assert math.isfinite(v)
 
 
-scalars = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-5, 5),
-                    st.booleans(), st.text(max_size=6))
+scalars = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(-5, 5),
+    st.booleans(),
+    st.text(max_size=6),
+)
 tables = st.recursive(
-    st.dictionaries(st.sampled_from(["d_at", "theta_obs_deg", "start", "x", "name", "motion",
-                                     "radius_m", "laps", "dropouts", "start_s", "end_s"]),
-                    scalars | st.lists(scalars, max_size=4), max_size=4),
+    st.dictionaries(
+        st.sampled_from(
+            [
+                "d_at",
+                "theta_obs_deg",
+                "start",
+                "x",
+                "name",
+                "motion",
+                "radius_m",
+                "laps",
+                "dropouts",
+                "start_s",
+                "end_s",
+            ]
+        ),
+        scalars | st.lists(scalars, max_size=4),
+        max_size=4,
+    ),
     lambda children: st.dictionaries(
         st.sampled_from(["controller", "task", "human", "faults", "sim", "tracker", "extra"]),
-        children, max_size=4),
+        children,
+        max_size=4,
+    ),
     max_leaves=12,
 )
 
