@@ -56,6 +56,11 @@ class HandGate:
         self._stamp = -math.inf
         self._rejected_since: float | None = None
 
+    @property
+    def stamp_s(self) -> float:
+        """Stamp of the last accepted sample (s)."""
+        return self._stamp
+
     def accept(self, hand: HandEstimate | None, t_s: float) -> Vec3 | None:
         p = self.params
         fresh = usable_hand(hand, t_s, p.hand_timeout_s)
@@ -79,9 +84,21 @@ class HandGate:
 
 
 class CobotGearController:
-    """Position controller + type-1/type-2 APF avoidance + free drive (paper, Fig. 2)."""
+    """Position controller + type-1/type-2 APF avoidance + free drive (paper, Fig. 2).
+
+    Subclasses change one thing each (``controller/baselines.py``): ``use_obstacle_types``
+    (False: every obstacle is type 2, classic APF), ``_predict`` (where the hand is taken
+    to be) and ``_extra_repulsion`` (a velocity added to v_rep).
+    """
 
     name = "cobotgear"
+    use_obstacle_types = True
+
+    def _predict(self, hand: Vec3, hand_stamp_s: float) -> Vec3:
+        return hand
+
+    def _extra_repulsion(self, n_ro: Vec3) -> Vec3:
+        return ZERO
 
     def __init__(self, params: ControllerParams, limits: JointLimits):
         self.params = params
@@ -149,6 +166,7 @@ class CobotGearController:
             self._base_ref = None
             return self._protective_stop(t)
         self._lost_since = None
+        hand = self._predict(hand, self.gate.stamp_s)
 
         x_ro = sub(hand, tcp)
         d_ro = norm(x_ro)
@@ -178,6 +196,8 @@ class CobotGearController:
         cos_angle = dot(v_cls, n_ro) / speed_cls if speed_cls > p.v_rest_mps else -1.0
 
         mode = self.selector.select(d_ro, cos_angle)
+        if mode is Mode.AVOID_TYPE1 and not self.use_obstacle_types:
+            mode = Mode.AVOID_TYPE2
         if mode is Mode.FREE_DRIVE:
             self._base_ref = None
             return self._zero(Mode.FREE_DRIVE, d_ro, t)
@@ -202,6 +222,9 @@ class CobotGearController:
             force = repulsive_force(imminent, n_ro, d_ro, v_dir, n_rg, toward_base, p)
             degenerate = force.degenerate
             v_rep = repulsive_velocity(v_r, force.total, p)
+            extra_v = self._extra_repulsion(n_ro)
+            if extra_v is not ZERO:
+                v_rep = (v_rep[0] + extra_v[0], v_rep[1] + extra_v[1], v_rep[2] + extra_v[2])
             weight = blend_weight(d_ro, p)
             v = blend_velocity(v_pc, v_rep, weight)
         v = saturate(v, p.v_max)

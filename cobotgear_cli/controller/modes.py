@@ -29,6 +29,7 @@ class Mode(StrEnum):
     AVOID_TYPE2 = "avoid_type2"
     FREE_DRIVE = "free_drive"
     PROTECTIVE_STOP = "protective_stop"
+    SSM_SLOW = "ssm_slow"
 
 
 class ModeSelector:

@@ -21,6 +21,25 @@ BaseReference = Literal["origin", "axis"]
 RotationPlane = Literal["printed", "horizontal"]
 
 
+class SsmParams(BaseModel):
+    """ISO/TS 15066 speed and separation monitoring (docs/controllers.md).
+
+    S_p = S_h + S_r + S_s + C + Z_d + Z_r with S_h = v_h (T_r + T_s), S_r = v_r T_r,
+    S_s = v_r T_s / 2 (constant deceleration); v_h from ISO 13855.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    reaction_time_s: float = Field(0.2, ge=0.0, le=5.0, description="T_r, s")
+    stopping_time_s: float = Field(0.45, ge=0.0, le=5.0, description="T_s, s")
+    human_speed_mps: float = Field(1.6, gt=0.0, le=10.0, description="v_h beyond 0.5 m")
+    human_speed_near_mps: float = Field(2.0, gt=0.0, le=10.0, description="v_h within 0.5 m")
+    near_m: float = Field(0.5, gt=0.0, le=5.0)
+    intrusion_m: float = Field(0.0, ge=0.0, le=2.0, description="C, m")
+    human_uncertainty_m: float = Field(0.02, ge=0.0, le=1.0, description="Z_d, m")
+    robot_uncertainty_m: float = Field(0.01, ge=0.0, le=1.0, description="Z_r, m")
+
+
 class ControllerParams(BaseModel):
     """Gains and thresholds of the CobotGear controller (paper section II-B).
 
@@ -113,6 +132,21 @@ class ControllerParams(BaseModel):
     )
     joint_limit_margin_rad: float = Field(
         0.1, ge=0.0, le=1.0, description="joints slow to a stop this far from their limits"
+    )
+    kind: str = Field(
+        "cobotgear",
+        pattern="^(none|apf|cobotgear|cobotgear-velocity|ssm)$",
+        description="which controller runs (docs/controllers.md)",
+    )
+    velocity_horizon_s: float = Field(
+        0.3, ge=0.0, le=5.0, description="cobotgear-velocity: prediction horizon, s"
+    )
+    velocity_smoothing: float = Field(
+        0.5, gt=0.0, le=1.0, description="cobotgear-velocity: weight of the newest estimate"
+    )
+    ssm: SsmParams = Field(default_factory=lambda: SsmParams())
+    ssm_separation_offset_m: float = Field(
+        0.04, ge=0.0, le=1.0, description="ssm: separation = d_RO minus this (hand radius)"
     )
     dls_w0: float = Field(
         0.01, gt=0.0, le=1.0, description="manipulability below which damping starts"

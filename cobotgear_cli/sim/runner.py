@@ -20,11 +20,11 @@ import pandas as pd
 
 from cobotgear_cli.config import ExperimentConfig, Placement
 from cobotgear_cli.controller import (
-    CobotGearController,
     ControlState,
     Mode,
     RobotState,
 )
+from cobotgear_cli.controller.registry import make_controller
 from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.pick_place import TaskPlan, human_plan, robot_plan
 from cobotgear_cli.robot.model import UR10Model
@@ -215,7 +215,7 @@ def simulate(
     if push is None:
         push = human_push(cfg)
     q0, rot_goal = start_configuration(model, cfg)
-    controller = CobotGearController(cfg.controller, model.limits)
+    controller = make_controller(cfg.controller, model.limits)
     controller.reset()
     forearm_len = float(np.linalg.norm(cfg.human.elbow_offset))
     forearm = (
@@ -402,7 +402,7 @@ def simulate(
         tick_modes=tuple(tick_modes),
         tick_commands=tuple(tick_commands),
         contact_steps=contact_steps,
-        reached_goal=reached or final_err < cfg.task.goal_tolerance_m,
+        reached_goal=reached or (len(goals) == 1 and final_err < cfg.task.goal_tolerance_m),
         duration_s=round(t, 9),
         final_error_m=final_err,
         tcp_offset=tuple(cfg.robot.tool_offset),

@@ -1,0 +1,101 @@
+"""``ssm``: ISO/TS 15066 speed and separation monitoring on the nominal path.
+
+The TCP follows the position controller's path (eqs. 1-3); its speed is scaled so that
+the separation S (TCP to hand surface: d_RO minus ``separation_offset_m``) stays above the
+protective separation distance
+
+    S_p(v_r) = S_h + S_r + S_s + C + Z_d + Z_r
+    S_h = v_h (T_r + T_s), S_r = v_r T_r, S_s = v_r T_s / 2,
+
+with v_h = 1.6 m/s beyond 0.5 m and 2.0 m/s within (ISO 13855). Solving S_p(v_r) <= S for
+v_r gives the allowed speed v_allow = (S - S_h - C - Z_d - Z_r) / (T_r + T_s / 2), and the
+nominal velocity is scaled by min(1, v_allow / |v_PC|). Mode ``ssm_slow`` marks ticks with
+a scale below 1. Defaults of T_r and T_s: docs/controllers.md.
+"""
+
+from __future__ import annotations
+
+from cobotgear_cli.controller.cobotgear import CobotGearController
+from cobotgear_cli.controller.joint_mapping import map_to_joints, orientation_error
+from cobotgear_cli.controller.modes import Mode
+from cobotgear_cli.controller.output import ControlOutput
+from cobotgear_cli.controller.params import SsmParams
+from cobotgear_cli.controller.position import position_error, position_velocity
+from cobotgear_cli.controller.state import ControlState
+from cobotgear_cli.controller.vec3 import finite, norm, saturate, scale, sub, v3
+
+
+def human_speed(separation_m: float, p: SsmParams) -> float:
+    return p.human_speed_near_mps if separation_m < p.near_m else p.human_speed_mps
+
+
+def protective_separation(v_robot_mps: float, separation_m: float, p: SsmParams) -> float:
+    """S_p for a robot speed v_r (m/s) at the current separation (m)."""
+    t_r, t_s = p.reaction_time_s, p.stopping_time_s
+    s_h = human_speed(separation_m, p) * (t_r + t_s)
+    s_r = v_robot_mps * t_r
+    s_s = v_robot_mps * t_s / 2.0
+    return s_h + s_r + s_s + p.intrusion_m + p.human_uncertainty_m + p.robot_uncertainty_m
+
+
+def allowed_speed(separation_m: float, p: SsmParams) -> float:
+    """The largest v_r with S_p(v_r) <= S (0 when even a standing robot is too close)."""
+    t_r, t_s = p.reaction_time_s, p.stopping_time_s
+    rest = separation_m - protective_separation(0.0, separation_m, p)
+    denom = t_r + t_s / 2.0
+    if rest <= 0.0:
+        return 0.0
+    return rest / denom if denom > 0.0 else float("inf")
+
+
+class SsmController(CobotGearController):
+    """Speed and separation monitoring: the nominal path, slowed to keep S >= S_p."""
+
+    name = "ssm"
+
+    def step(self, state: ControlState) -> ControlOutput:
+        p = self.params
+        robot = state.robot
+        t = state.t_s
+        hand = self.gate.accept(state.hand, t)
+        tcp = v3(robot.tcp_in_base)
+        q_list = robot.q.tolist()
+        if hand is None or not finite(tcp) or not finite(q_list):
+            return self._protective_stop(t)
+        self._lost_since = None
+        d_ro = norm(sub(hand, tcp))
+        separation = d_ro - p.ssm_separation_offset_m
+        v = position_velocity(
+            position_error(tcp, state.goal_in_base), state.goal_velocity_in_base, p
+        )
+        speed = norm(v)
+        v_allow = allowed_speed(separation, p.ssm)
+        factor = 1.0 if speed <= v_allow else (v_allow / speed if speed > 0.0 else 1.0)
+        v = scale(v, factor)
+        omega = saturate(
+            scale(orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base), p.k_ori),
+            p.omega_max_radps,
+        )
+        cmd = map_to_joints(
+            robot.jacobian_in_base,
+            (*v, *omega),
+            self._speed_limits,
+            p.dls_lambda_max,
+            p.dls_w0,
+            robot.manipulability,
+            1.0,
+            (q_list, self._lower, self._upper, p.joint_limit_margin_rad),
+        )
+        self._last_dq = cmd.dq_radps
+        self._last_t = t
+        mode = Mode.POSITION if factor >= 1.0 else Mode.SSM_SLOW
+        return ControlOutput(
+            cmd.dq_radps,
+            mode,
+            scale(v, cmd.scale),
+            d_ro,
+            float("nan"),
+            0.0,
+            cmd.scale * factor,
+            cmd.damping,
+        )
