@@ -35,6 +35,10 @@ SetOpt = Annotated[
 ]
 SeedOpt = Annotated[int | None, typer.Option("--seed", help="seed (default: the config's)")]
 OutOpt = Annotated[Path | None, typer.Option("--out", help="output directory")]
+ControllerOpt = Annotated[
+    str | None,
+    typer.Option("--controller", help="none, apf, cobotgear, cobotgear-velocity or ssm"),
+]
 ResumeOpt = Annotated[
     bool, typer.Option("--resume", help="keep the runs already finished in --out, do the rest")
 ]
@@ -88,6 +92,11 @@ def _run_experiment(
     t0 = time.perf_counter()
     try:
         cfg = load_config(config or name, sets or [])
+        if cfg.experiment.name != name:
+            raise CobotGearError(
+                f"{config}: it is the '{cfg.experiment.name}' experiment; run it with "
+                f"`cobotgear run {cfg.experiment.name} --config {config}`"
+            )
         default_out = Path("results") / (f"sweep-{sweep}" if sweep else cfg.experiment.name)
         p = plan(cfg, out or default_out, seed=seed, sweep=sweep, values=values)
     except CobotGearError as exc:
@@ -155,8 +164,10 @@ def _register_run(name: str, doc: str) -> None:
         workers: WorkersOpt = DEFAULT_WORKERS,
         render: RenderOpt = False,
         resume: ResumeOpt = False,
+        controller: ControllerOpt = None,
     ) -> None:
-        _run_experiment(name, config, _render(set_, render), seed, out, None, None, workers, resume)
+        sets = _render(set_, render) + ([f"controller.kind={controller}"] if controller else [])
+        _run_experiment(name, config, sets, seed, out, None, None, workers, resume)
 
     command.__doc__ = doc
     run_app.command(name)(command)
@@ -191,13 +202,15 @@ def sweep(
     out: OutOpt = None,
     workers: WorkersOpt = DEFAULT_WORKERS,
     resume: ResumeOpt = False,
+    controller: ControllerOpt = None,
 ) -> None:
     """Experiments 1 and 2: sweep theta_OBS (deg) or d_AT (m) over both hand placements."""
     try:
         vals = _parse_values(values)
     except CobotGearError as exc:
         _fail(exc)
-    _run_experiment("point-to-point", config, set_, seed, out, param, vals, workers, resume)
+    sets = [*(set_ or []), *([f"controller.kind={controller}"] if controller else [])]
+    _run_experiment("point-to-point", config, sets, seed, out, param, vals, workers, resume)
 
 
 @app.command()
@@ -261,6 +274,54 @@ def reproduce(
         if not c.holds:
             typer.echo(f"  does not hold: {c.claim} {c.scenario}: {c.measured}")
     typer.echo(f"reproduce-figures: {res.wall_s:.1f} s wall time, results in {out}/")
+
+
+@app.command()
+def evaluate(
+    task: Annotated[str, typer.Option("--task", help="triangle or pick-and-place")] = "triangle",
+    episodes: Annotated[
+        int, typer.Option("--episodes", min=1, help="episodes per controller")
+    ] = 20,
+    controllers: Annotated[
+        str, typer.Option("--controllers", help="comma-separated controller names")
+    ] = "none,apf,cobotgear,cobotgear-velocity,ssm",
+    workers: WorkersOpt = DEFAULT_WORKERS,
+    seed: Annotated[int, typer.Option("--seed")] = 0,
+    out: Annotated[Path, typer.Option("--out")] = Path("results/evaluation"),
+    scheduler: Annotated[
+        str | None, typer.Option("--scheduler", help="Dask scheduler, tcp://HOST:PORT")
+    ] = None,
+    resume: ResumeOpt = False,
+) -> None:
+    """Randomized, paired episodes per controller: collision rates, clearance, overhead."""
+    from cobotgear_cli.evaluation import evaluate as run_eval
+
+    names = tuple(c.strip() for c in controllers.split(",") if c.strip())
+    t0 = time.perf_counter()
+    total = episodes * len(names)
+    try:
+        with typer.progressbar(
+            length=total, label="episodes", file=sys.stderr, show_eta=True
+        ) as bar:
+            df = run_eval(
+                task,
+                episodes,
+                names,
+                out,
+                seed,
+                workers,
+                scheduler,
+                resume,
+                progress=bar.update,
+            )
+    except CobotGearError as exc:
+        _fail(exc)
+    wall = time.perf_counter() - t0
+    typer.echo((out / "comparison.md").read_text())
+    typer.echo(
+        f"{len(df)} rows in {out}/evaluation.csv, {wall:.1f} s "
+        f"({len(df) / wall:.2f} episodes/s with {workers} workers)"
+    )
 
 
 @app.command()

@@ -120,16 +120,34 @@ def draw_triangle(results_dir: Path, summary: pd.DataFrame) -> list[Path]:
         _shade(ax, tr)
         ax.plot(tr["t"], tr["d_ro"], color="k", lw=1.2, label="d_RO (true TCP-hand)")
         c = summary.iloc[0]
-        ax.axhline(float(c["d_at_m"]), color=AVOID_COLOUR, ls="--", lw=1, label="d_AT")
-        ax.axhline(float(c["d_act_m"]), color=FREE_COLOUR, ls="--", lw=1, label="d_ACT")
-        ax.axhline(float(c["d_dct_m"]), color="tab:purple", ls=":", lw=1, label="d_DCT")
+        ax.axhline(
+            float(c["d_at_m"]),
+            color=AVOID_COLOUR,
+            ls="--",
+            lw=1,
+            label=f"d_AT = {float(c['d_at_m']):g} m",
+        )
+        ax.axhline(
+            float(c["d_act_m"]),
+            color=FREE_COLOUR,
+            ls="--",
+            lw=1,
+            label=f"d_ACT = {float(c['d_act_m']):g} m",
+        )
+        ax.axhline(
+            float(c["d_dct_m"]),
+            color="tab:purple",
+            ls=":",
+            lw=1,
+            label=f"d_DCT = {float(c['d_dct_m']):g} m",
+        )
         ax.set_ylim(0, min(1.0, float(tr["d_ro"].max()) * 1.05))
         ax.set_xlabel("t (s)")
         ax.set_ylabel("d_RO (m)")
         ax.set_title(
             "d_RO timeline (Fig. 8 equivalent): orange = avoidance, blue = free drive", fontsize=9
         )
-        ax.legend(fontsize=7, loc="upper right")
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
         ax.grid(alpha=0.3)
         out += _save(fig, results_dir / "figures", f"fig8_timeline_{rid}")
     return out

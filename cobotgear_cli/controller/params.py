@@ -2,7 +2,7 @@
 
 The paper gives values for v_max, d_AT, d_ACT, d_DCT, theta_OBS, tau and T, but none for
 k_PC1, k_PC2, k_CA1..3 or k_rep; the defaults below for those are the calibrated ones
-(``cobotgear calibrate``, recorded in ``experiments/calibration.toml``).
+(``cobotgear calibrate``, recorded in ``docs/calibration-result.toml``).
 """
 
 from __future__ import annotations

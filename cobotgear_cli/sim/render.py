@@ -10,9 +10,9 @@ import io
 from pathlib import Path
 
 import numpy as np
-import pybullet as pb
 
 from cobotgear_cli.outputs import atomic_write_bytes
+from cobotgear_cli.sim.bullet import pb
 from cobotgear_cli.sim.world import World
 
 SKIN = [0.95, 0.65, 0.55, 1.0]

@@ -25,7 +25,7 @@ from cobotgear_cli.controller import (
     RobotState,
 )
 from cobotgear_cli.controller.registry import make_controller
-from cobotgear_cli.errors import ConfigError
+from cobotgear_cli.errors import ConfigError, UnreachableError
 from cobotgear_cli.pick_place import TaskPlan, human_plan, robot_plan
 from cobotgear_cli.robot.model import UR10Model
 from cobotgear_cli.sim.faults import FaultyTracker
@@ -122,13 +122,22 @@ def start_configuration(
     same (held) tool orientation. Returns (q0, held rotation). Raises UnreachableError."""
     start = np.array(config.task.start)
     rot = model.tool_down_rotation(start)
-    q0 = model.inverse_kinematics(start, rot, model.aimed_seed(start))
+    try:
+        q0 = model.inverse_kinematics(start, rot, model.aimed_seed(start))
+    except UnreachableError as exc:
+        raise UnreachableError(f"task.start: {exc}") from None
+    where = {"point_to_point": "task.goal", "triangle": "task.waypoints"}.get(
+        config.task.kind, "scene.objects"
+    )
     seen: set[tuple[float, ...]] = set()
     for goal in task_plan(config).goals:
         key = tuple(np.round(goal, 9))
         if key not in seen:
             seen.add(key)
-            model.inverse_kinematics(goal, rot, q0)
+            try:
+                model.inverse_kinematics(goal, rot, q0)
+            except UnreachableError as exc:
+                raise UnreachableError(f"{where}: {exc}") from None
     return q0, rot
 
 

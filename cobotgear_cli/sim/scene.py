@@ -11,9 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet as pb
 
 from cobotgear_cli.config import SceneConfig
+from cobotgear_cli.sim.bullet import pb
 from cobotgear_cli.sim.world import World
 
 

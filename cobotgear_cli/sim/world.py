@@ -11,10 +11,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as pb
 
 from cobotgear_cli.robot.model import JOINT_NAMES
 from cobotgear_cli.robot.urdf import share_dir, ur10_urdf
+from cobotgear_cli.sim.bullet import pb
 
 #: Clearances beyond this are reported as this value (m).
 CLEARANCE_CAP_M = 0.25
