@@ -1,7 +1,8 @@
 """PyBullet, imported without its start-up banner.
 
-``import pybullet`` prints "pybullet build time: ..." from C; a CLI whose errors are one line must not add one. The banner is swallowed by
-pointing file descriptor 1 at /dev/null for the duration of the import.
+``import pybullet`` prints "pybullet build time: ..." from C; a CLI whose errors are one
+line must not add one. The banner is swallowed by pointing the standard output and error
+descriptors at /dev/null for the duration of the import.
 """
 
 from __future__ import annotations
