@@ -35,6 +35,9 @@ class BenchResult:
     loop_step_human_us: float
     bare_step_human_us: float
     loop_ratio_human: float
+    episodes_per_s_1: float
+    episodes_per_s_2: float
+    parallel_speedup: float
 
     def as_dict(self) -> dict[str, float]:
         return {k: round(v, 3) for k, v in asdict(self).items()}
@@ -57,6 +60,10 @@ class BenchResult:
                 " HTC Vive tracker)",
                 f"bare step, human   {self.bare_step_human_us:8.1f} us",
                 line("loop ratio, human", self.loop_ratio_human, LOOP_RATIO_BUDGET),
+                f"evaluate, 1 worker {self.episodes_per_s_1:8.2f} episodes/s (triangle)",
+                f"evaluate, 2 workers{self.episodes_per_s_2:8.2f} episodes/s",
+                f"parallel speedup   {self.parallel_speedup:8.2f}x  (at least 1.7x wanted) "
+                + ("ok" if self.parallel_speedup >= 1.7 else "BELOW"),
                 line("both sweeps", self.sweeps_wall_s, SWEEPS_BUDGET_S, " s"),
             ]
         )
@@ -187,11 +194,32 @@ def bench_sweeps() -> float:
     return time.perf_counter() - t0
 
 
+def bench_evaluation(episodes: int = 16) -> tuple[float, float]:
+    """Episodes per second of ``evaluate`` (triangle, cobotgear) with 1 and 2 workers."""
+    from cobotgear_cli.evaluation import evaluate
+
+    rates = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            evaluate(
+                "triangle",
+                episodes,
+                ("cobotgear",),
+                Path(tmp) / str(workers),
+                seed=11,
+                workers=workers,
+            )
+            rates.append(episodes / (time.perf_counter() - t0))
+    return rates[0], rates[1]
+
+
 def run_bench(repeats: int = 2000) -> BenchResult:
     step_us, floor_us = bench_controller(repeats)
     loop_us, bare_us = bench_loop()
     sweeps_s = bench_sweeps()
     loop_h, bare_h = bench_loop("triangle", ("task.laps=1",))
+    eps1, eps2 = bench_evaluation()
     return BenchResult(
         controller_step_us=step_us,
         controller_floor_us=floor_us,
@@ -203,4 +231,7 @@ def run_bench(repeats: int = 2000) -> BenchResult:
         loop_step_human_us=loop_h,
         bare_step_human_us=bare_h,
         loop_ratio_human=loop_h / bare_h,
+        episodes_per_s_1=eps1,
+        episodes_per_s_2=eps2,
+        parallel_speedup=eps2 / eps1,
     )

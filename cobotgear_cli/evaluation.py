@@ -253,7 +253,10 @@ def evaluate(
     scheduler: str | None = None,
     resume: bool = False,
     progress: Callable[[int], None] | None = None,
+    report: bool = True,
 ) -> pd.DataFrame:
+    """Run the paired episodes and write evaluation.csv, comparison.csv/.md and (with
+    ``report``) the figures under ``out``; returns the evaluation table."""
     if task not in ("triangle", "pick-and-place"):
         raise ConfigError(f"--task {task!r}: choose triangle or pick-and-place")
     bad = [c for c in controllers if c not in CONTROLLER_NAMES]
@@ -277,11 +280,9 @@ def evaluate(
         for row in pd.read_csv(path).to_dict("records"):
             done[(int(row["episode"]), str(row["controller"]))] = row
     todo = [j for j in jobs if (j.episode, j.controller) not in done]
-    base = baseline_time(task)
     order = {(j.episode, j.controller): k for k, j in enumerate(jobs)}
 
     def store(row: dict) -> None:
-        row["overhead_s"] = float(row["task_time_s"]) - base
         done[(int(row["episode"]), str(row["controller"]))] = row
         rows = [done[k] for k in sorted(done, key=order.__getitem__) if k in order]
         atomic_write_csv(path, pd.DataFrame(rows, columns=EVAL_COLUMNS))
@@ -290,18 +291,22 @@ def evaluate(
 
     if scheduler:
         _run_dask(todo, scheduler, store)
+        base = baseline_time(task)
     elif workers <= 1:
         for j in todo:
             store(run_episode(j))
+        base = baseline_time(task)
     else:
         from concurrent.futures import ProcessPoolExecutor
 
         with ProcessPoolExecutor(max_workers=workers) as ex:
+            base_future = ex.submit(baseline_time, task)  # in parallel with the episodes
             for row in ex.map(run_episode, todo, chunksize=1):
                 store(row)
-    df = pd.DataFrame(
-        [done[k] for k in sorted(done, key=order.__getitem__) if k in order], columns=EVAL_COLUMNS
-    )
+            base = base_future.result()
+    ordered = [done[k] for k in sorted(done, key=order.__getitem__) if k in order]
+    df = pd.DataFrame(ordered, columns=EVAL_COLUMNS)
+    df["overhead_s"] = df["task_time_s"].astype(float) - base
     atomic_write_csv(path, df)
     cmp = comparison(df)
     atomic_write_csv(out / "comparison.csv", cmp)
@@ -316,7 +321,8 @@ def evaluate(
             "baseline_task_time_s": base,
         },
     )
-    draw(df, cmp, out)
+    if report:
+        draw(df, cmp, out)
     return df
 
 
