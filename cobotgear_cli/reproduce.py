@@ -26,6 +26,8 @@ from cobotgear_cli.figures import draw_all
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, git_commit
 
 PAPER_TYPE1 = {"in_path"}
+#: Episodes per controller of the small evaluation in ``make reproduce-figures``.
+EVAL_EPISODES = 10
 CLAIM_TEXT = {
     "C1": "bigger theta_OBS, larger security distance",
     "C2": "small d_AT (0.1 m) does not permit a proper evasion",
@@ -223,6 +225,18 @@ def run_reproduce(
         if progress:
             progress("faults", 0, 1)
         fault_md = faults_markdown(run_faults(out / "faults", workers))
+    eval_md = ""
+    if "triangle" in tasks:
+        from cobotgear_cli.evaluation import CONTROLLER_NAMES, comparison_markdown, evaluate
+
+        if progress:
+            progress("evaluation", 0, 1)
+        df_eval = evaluate(
+            "triangle", EVAL_EPISODES, CONTROLLER_NAMES, out / "evaluation", seed=0, workers=workers
+        )
+        from cobotgear_cli.evaluation import comparison
+
+        eval_md = comparison_markdown(comparison(df_eval))
     for d in ("sweep-theta_obs", "sweep-d_at", *tasks):
         draw_all(out / d)
     t_claims = [
@@ -292,6 +306,19 @@ the person (AntiLatency model) puts the brown cubes and black cylinders into the
 
 {task_markdown(t_claims)}
 """
+    if eval_md:
+        task_section += f"""
+## Monte Carlo evaluation (`cobotgear evaluate`): five controllers, paired episodes
+
+{EVAL_EPISODES} randomized triangle episodes (random reaches into the shared area, a fifth
+at ISO 13855 worst-case speeds, random tracker noise and glitches), each faced by every
+controller. Collision rate: episodes with any robot-human contact, with its 95 % Wilson
+interval; overhead: task time against `none` without the human. A small run, sized for
+`make reproduce-figures`; run `cobotgear evaluate --episodes 100` for tighter intervals.
+
+![evaluation](evaluation/figures/evaluation.png)
+
+{eval_md}"""
     if fault_md:
         task_section += f"""
 ## Fault matrix (`cobotgear faults`): tracking faults on the triangle task
