@@ -194,7 +194,7 @@ def bench_sweeps() -> float:
     return time.perf_counter() - t0
 
 
-def bench_evaluation(episodes: int = 16) -> tuple[float, float]:
+def bench_evaluation(episodes: int = 24) -> tuple[float, float]:
     """Episodes per second of ``evaluate`` (triangle, cobotgear) with 1 and 2 workers."""
     from cobotgear_cli.evaluation import evaluate
 

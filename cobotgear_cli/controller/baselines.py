@@ -77,6 +77,7 @@ class VelocityAwareController(CobotGearController):
     """``cobotgear-velocity``: acts on the predicted hand and backs off at its speed."""
 
     name = "cobotgear-velocity"
+    uses_hand_velocity = True
 
     def reset(self) -> None:
         super().reset()

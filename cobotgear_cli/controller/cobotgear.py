@@ -93,6 +93,7 @@ class CobotGearController:
 
     name = "cobotgear"
     use_obstacle_types = True
+    uses_hand_velocity = False  # True: _predict and _extra_repulsion are applied
 
     def _predict(self, hand: Vec3, hand_stamp_s: float) -> Vec3:
         return hand
@@ -166,7 +167,8 @@ class CobotGearController:
             self._base_ref = None
             return self._protective_stop(t)
         self._lost_since = None
-        hand = self._predict(hand, self.gate.stamp_s)
+        if self.uses_hand_velocity:
+            hand = self._predict(hand, self.gate.stamp_s)
 
         x_ro = sub(hand, tcp)
         d_ro = norm(x_ro)
@@ -222,9 +224,9 @@ class CobotGearController:
             force = repulsive_force(imminent, n_ro, d_ro, v_dir, n_rg, toward_base, p)
             degenerate = force.degenerate
             v_rep = repulsive_velocity(v_r, force.total, p)
-            extra_v = self._extra_repulsion(n_ro)
-            if extra_v is not ZERO:
-                v_rep = (v_rep[0] + extra_v[0], v_rep[1] + extra_v[1], v_rep[2] + extra_v[2])
+            if self.uses_hand_velocity:
+                ex = self._extra_repulsion(n_ro)
+                v_rep = (v_rep[0] + ex[0], v_rep[1] + ex[1], v_rep[2] + ex[2])
             weight = blend_weight(d_ro, p)
             v = blend_velocity(v_pc, v_rep, weight)
         v = saturate(v, p.v_max)
