@@ -28,13 +28,19 @@ except (ImportError, AttributeError):  # pragma: no cover - other NumPy layouts
     _solve1 = None
 
 
-def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Solve a x = b (6x6); a singular or non-finite system gives non-finite x, no warning."""
+def solve(a: np.ndarray, b: np.ndarray, regular: bool = False) -> np.ndarray:
+    """Solve a x = b (6x6); a singular or non-finite system gives non-finite x, no warning.
+
+    ``regular = True`` promises a finite, invertible ``a`` (the caller knows its
+    determinant), which skips the floating-point error guard (about 1.4 us).
+    """
     if _solve1 is None:  # pragma: no cover
         try:
             return np.linalg.solve(a, b)
         except np.linalg.LinAlgError:
             return np.full(len(b), np.nan)
+    if regular:
+        return _solve1(a, b)
     with np.errstate(all="ignore"):
         return _solve1(a, b)
 
@@ -72,13 +78,18 @@ def damping(manipulability: float, lambda_max: float, w0: float) -> float:
     return 0.0
 
 
-def damped_least_squares(jacobian: np.ndarray, twist: np.ndarray, lam2: float) -> np.ndarray:
-    """qdot = J^T (J J^T + lambda^2 I)^-1 twist; with lambda = 0 it is J^-1 twist."""
+def damped_least_squares(
+    jacobian: np.ndarray, twist: np.ndarray, lam2: float, regular: bool = False
+) -> np.ndarray:
+    """qdot = J^T (J J^T + lambda^2 I)^-1 twist; with lambda = 0 it is J^-1 twist.
+
+    ``regular``: the caller knows J is finite with a clearly non-zero determinant.
+    """
     if lam2 == 0.0:
-        return solve(jacobian, twist)
+        return solve(jacobian, twist, regular)
     jjt = jacobian @ jacobian.T
     jjt[_DIAG] += lam2
-    return jacobian.T @ solve(jjt, twist)
+    return jacobian.T @ solve(jjt, twist, regular)
 
 
 def uniform_speed_scale(dq_radps: Sequence[float], limits_radps: Sequence[float]) -> float:
@@ -144,7 +155,10 @@ def map_to_joints(
     w = manipulability
     lam2 = damping(w, lambda_max, w0) if math.isfinite(w) else lambda_max * lambda_max
     try:
-        dq = damped_least_squares(jacobian, np.array(twist, dtype=float), lam2).tolist()
+        # |det J| >= 1e-6 (from the closed form) means an invertible, well-posed solve
+        regular = w >= 1e-6
+        dq = damped_least_squares(jacobian, np.array(twist, dtype=float), lam2, regular)
+        dq = dq.tolist()
     except (np.linalg.LinAlgError, ValueError):
         return JointCommand(np.zeros(6), _FAILED, 0.0, 0.0)
     # A non-finite J or twist shows up here as a non-finite dq: command zero.
