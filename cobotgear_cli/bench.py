@@ -69,6 +69,11 @@ class BenchResult:
         )
 
 
+def _paired_ratio(a: list[float], b: list[float]) -> float:
+    """Median of the ratios of samples taken side by side (robust to machine drift)."""
+    return statistics.median(x / y for x, y in zip(a, b, strict=True))
+
+
 def _median_us(fn, repeats: int) -> float:
     samples = []
     for _ in range(repeats):
@@ -78,7 +83,7 @@ def _median_us(fn, repeats: int) -> float:
     return statistics.median(samples) / 1000.0
 
 
-def bench_controller(repeats: int) -> tuple[float, float]:
+def bench_controller(repeats: int) -> tuple[float, float, float]:
     from cobotgear_cli.config import load_config
     from cobotgear_cli.controller import CobotGearController, ControlState, HandEstimate, RobotState
     from cobotgear_cli.sim.runner import robot_model, start_configuration
@@ -134,12 +139,12 @@ def bench_controller(repeats: int) -> tuple[float, float]:
     for _ in range(5):
         s.append(_median_us(step, repeats // 5))
         f.append(_median_us(floor, repeats // 5))
-    return statistics.median(s), statistics.median(f)
+    return statistics.median(s), statistics.median(f), _paired_ratio(s, f)
 
 
 def bench_loop(
     experiment: str = "point-to-point", overrides: tuple[str, ...] = ()
-) -> tuple[float, float]:
+) -> tuple[float, float, float]:
     """Per physics step: the full loop of a paper run (controller ticks, tracing, contact
     and clearance queries; set-up and IK excluded), and a bare replay of the same joint
     commands (same robot, scene and motion) with nothing but the motor calls and steps."""
@@ -179,7 +184,7 @@ def bench_loop(
                 world.command_velocity(commands[k // n_tick])
             world.step()
         bares.append((time.perf_counter() - t0) / steps * 1e6)
-    return statistics.median(loops), statistics.median(bares)
+    return statistics.median(loops), statistics.median(bares), _paired_ratio(loops, bares)
 
 
 def bench_sweeps() -> float:
@@ -215,22 +220,22 @@ def bench_evaluation(episodes: int = 24) -> tuple[float, float]:
 
 
 def run_bench(repeats: int = 2000) -> BenchResult:
-    step_us, floor_us = bench_controller(repeats)
-    loop_us, bare_us = bench_loop()
+    step_us, floor_us, ctrl_ratio = bench_controller(repeats)
+    loop_us, bare_us, loop_ratio = bench_loop()
     sweeps_s = bench_sweeps()
-    loop_h, bare_h = bench_loop("triangle", ("task.laps=1",))
+    loop_h, bare_h, loop_ratio_h = bench_loop("triangle", ("task.laps=1",))
     eps1, eps2 = bench_evaluation()
     return BenchResult(
         controller_step_us=step_us,
         controller_floor_us=floor_us,
-        controller_ratio=step_us / floor_us,
+        controller_ratio=ctrl_ratio,
         loop_step_us=loop_us,
         bare_step_us=bare_us,
-        loop_ratio=loop_us / bare_us,
+        loop_ratio=loop_ratio,
         sweeps_wall_s=sweeps_s,
         loop_step_human_us=loop_h,
         bare_step_human_us=bare_h,
-        loop_ratio_human=loop_h / bare_h,
+        loop_ratio_human=loop_ratio_h,
         episodes_per_s_1=eps1,
         episodes_per_s_2=eps2,
         parallel_speedup=eps2 / eps1,
