@@ -19,12 +19,11 @@ from __future__ import annotations
 import numpy as np
 
 from cobotgear_cli.controller.cobotgear import CobotGearController
-from cobotgear_cli.controller.joint_mapping import map_to_joints, orientation_error
 from cobotgear_cli.controller.modes import Mode
 from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.position import position_error, position_velocity
 from cobotgear_cli.controller.state import ControlState
-from cobotgear_cli.controller.vec3 import ZERO, Vec3, dot, saturate, scale, sub, v3
+from cobotgear_cli.controller.vec3 import ZERO, Vec3, dot, scale, sub, v3
 
 
 class PositionOnlyController(CobotGearController):
@@ -39,20 +38,7 @@ class PositionOnlyController(CobotGearController):
         v = position_velocity(
             position_error(tcp, state.goal_in_base), state.goal_velocity_in_base, p
         )
-        omega = saturate(
-            scale(orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base), p.k_ori),
-            p.omega_max_radps,
-        )
-        cmd = map_to_joints(
-            robot.jacobian_in_base,
-            (*v, *omega),
-            self._speed_limits,
-            p.dls_lambda_max,
-            p.dls_w0,
-            robot.manipulability,
-            1.0,
-            (robot.q.tolist(), self._lower, self._upper, p.joint_limit_margin_rad),
-        )
+        cmd = self._joint_command(state, v, robot.q.tolist())
         self._last_dq = cmd.dq_radps
         return ControlOutput(
             cmd.dq_radps,

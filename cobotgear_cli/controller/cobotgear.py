@@ -10,6 +10,7 @@ import numpy as np
 
 from cobotgear_cli.controller.blend import blend_velocity, blend_weight
 from cobotgear_cli.controller.joint_mapping import (
+    JointCommand,
     map_to_joints,
     orientation_error,
     singularity_scale,
@@ -155,6 +156,36 @@ class CobotGearController:
         self._last_t = t_s
         return ControlOutput(np.zeros(6), mode, ZERO, d_ro, float("nan"), 0.0, 0.0, 0.0)
 
+    def _joint_command(self, state: ControlState, v: Vec3, q_list: list[float]) -> JointCommand:
+        """The linear TCP velocity ``v`` plus the orientation hold, mapped to joint speeds
+        with DLS, singularity slowing, the joint-limit margin and the speed limits."""
+        p = self.params
+        robot = state.robot
+        omega = saturate(
+            scale(orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base), p.k_ori),
+            p.omega_max_radps,
+        )
+        w = robot.manipulability
+        extra = 1.0
+        if not (w >= p.singular_check_w):  # near a singularity (or w not finite)
+            extra = (
+                singularity_scale(
+                    robot.jacobian_in_base, p.singular_cond_slow, p.singular_cond_stop
+                )
+                if math.isfinite(w)
+                else 0.0
+            )
+        return map_to_joints(
+            robot.jacobian_in_base,
+            (*v, *omega),
+            self._speed_limits,
+            p.dls_lambda_max,
+            p.dls_w0,
+            w,
+            extra,
+            (q_list, self._lower, self._upper, p.joint_limit_margin_rad),
+        )
+
     def step(self, state: ControlState) -> ControlOutput:
         p = self.params
         robot = state.robot
@@ -231,30 +262,7 @@ class CobotGearController:
             v = blend_velocity(v_pc, v_rep, weight)
         v = saturate(v, p.v_max)
 
-        omega = saturate(
-            scale(orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base), p.k_ori),
-            p.omega_max_radps,
-        )
-        extra = 1.0
-        w = robot.manipulability
-        if not (w >= p.singular_check_w):  # near a singularity (or w not finite)
-            extra = (
-                singularity_scale(
-                    robot.jacobian_in_base, p.singular_cond_slow, p.singular_cond_stop
-                )
-                if math.isfinite(w)
-                else 0.0
-            )
-        cmd = map_to_joints(
-            robot.jacobian_in_base,
-            (*v, *omega),
-            self._speed_limits,
-            p.dls_lambda_max,
-            p.dls_w0,
-            w,
-            extra,
-            (q_list, self._lower, self._upper, p.joint_limit_margin_rad),
-        )
+        cmd = self._joint_command(state, v, q_list)
         dq = cmd.dq_radps
         total = cmd.scale
         v_out = scale(v, total)

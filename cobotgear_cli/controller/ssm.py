@@ -16,13 +16,12 @@ a scale below 1. Defaults of T_r and T_s: docs/controllers.md.
 from __future__ import annotations
 
 from cobotgear_cli.controller.cobotgear import CobotGearController
-from cobotgear_cli.controller.joint_mapping import map_to_joints, orientation_error
 from cobotgear_cli.controller.modes import Mode
 from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.params import SsmParams
 from cobotgear_cli.controller.position import position_error, position_velocity
 from cobotgear_cli.controller.state import ControlState
-from cobotgear_cli.controller.vec3 import finite, norm, saturate, scale, sub, v3
+from cobotgear_cli.controller.vec3 import finite, norm, scale, sub, v3
 
 
 def human_speed(separation_m: float, p: SsmParams) -> float:
@@ -72,20 +71,7 @@ class SsmController(CobotGearController):
         v_allow = allowed_speed(separation, p.ssm)
         factor = 1.0 if speed <= v_allow else (v_allow / speed if speed > 0.0 else 1.0)
         v = scale(v, factor)
-        omega = saturate(
-            scale(orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base), p.k_ori),
-            p.omega_max_radps,
-        )
-        cmd = map_to_joints(
-            robot.jacobian_in_base,
-            (*v, *omega),
-            self._speed_limits,
-            p.dls_lambda_max,
-            p.dls_w0,
-            robot.manipulability,
-            1.0,
-            (q_list, self._lower, self._upper, p.joint_limit_margin_rad),
-        )
+        cmd = self._joint_command(state, v, q_list)
         self._last_dq = cmd.dq_radps
         self._last_t = t
         mode = Mode.POSITION if factor >= 1.0 else Mode.SSM_SLOW
