@@ -6,6 +6,7 @@ import json
 import os
 import sys
 import time
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Annotated
 
@@ -316,6 +317,14 @@ def evaluate(
             )
     except CobotGearError as exc:
         _fail(exc)
+    except (KeyboardInterrupt, BrokenProcessPool):
+        typer.secho(
+            f"interrupted: the finished rows are in {out}/evaluation.csv; re-run the "
+            "same command with --resume to finish",
+            fg=typer.colors.YELLOW,
+            err=True,
+        )
+        raise typer.Exit(130) from None
     wall = time.perf_counter() - t0
     typer.echo((out / "comparison.md").read_text())
     typer.echo(
@@ -372,4 +381,24 @@ def calibrate(
 
 
 def main() -> None:
-    app()
+    """Entry point: usage errors (a bad option value, an unknown command) are one line and
+    exit code 2, like every other bad input; Ctrl-C exits with 130."""
+    try:
+        rv = app(standalone_mode=False)
+    except KeyboardInterrupt:
+        typer.secho("interrupted", fg=typer.colors.YELLOW, err=True)
+        sys.exit(130)
+    except Exception as exc:  # click's usage errors (Typer vendors its own click)
+        name = type(exc).__name__
+        if name == "Abort":
+            typer.secho("interrupted", fg=typer.colors.YELLOW, err=True)
+            sys.exit(130)
+        if not hasattr(exc, "format_message") or not hasattr(exc, "exit_code"):
+            raise
+        ctx = getattr(exc, "ctx", None)
+        if name == "NoArgsIsHelpError" and ctx is not None:
+            typer.echo(ctx.get_help())
+            sys.exit(0)
+        typer.secho(f"error: {exc.format_message()}", fg=typer.colors.RED, err=True)
+        sys.exit(2)
+    sys.exit(rv if isinstance(rv, int) else 0)
