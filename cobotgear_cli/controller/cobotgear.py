@@ -186,18 +186,27 @@ class CobotGearController:
             (q_list, self._lower, self._upper, p.joint_limit_margin_rad),
         )
 
+    def _checked_inputs(self, state: ControlState) -> tuple[Vec3, Vec3, list[float]] | None:
+        """(hand, tcp, q) when the gated hand and the robot state are usable, else None
+        (then the caller enters the protective stop)."""
+        hand = self.gate.accept(state.hand, state.t_s)
+        tcp = v3(state.robot.tcp_in_base)
+        q_list = state.robot.q.tolist()
+        if hand is None or not finite(tcp) or not finite(q_list):
+            return None
+        self._lost_since = None
+        return hand, tcp, q_list
+
     def step(self, state: ControlState) -> ControlOutput:
         p = self.params
         robot = state.robot
         t = state.t_s
-        hand = self.gate.accept(state.hand, t)
-        tcp = v3(robot.tcp_in_base)
-        q_list = robot.q.tolist()
-        if hand is None or not finite(tcp) or not finite(q_list):
+        inputs = self._checked_inputs(state)
+        if inputs is None:
             self.selector.select(None, 0.0)
             self._base_ref = None
             return self._protective_stop(t)
-        self._lost_since = None
+        hand, tcp, q_list = inputs
         if self.uses_hand_velocity:
             hand = self._predict(hand, self.gate.stamp_s)
 

@@ -21,7 +21,7 @@ from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.params import SsmParams
 from cobotgear_cli.controller.position import position_error, position_velocity
 from cobotgear_cli.controller.state import ControlState
-from cobotgear_cli.controller.vec3 import finite, norm, scale, sub, v3
+from cobotgear_cli.controller.vec3 import norm, scale, sub
 
 
 def human_speed(separation_m: float, p: SsmParams) -> float:
@@ -54,14 +54,11 @@ class SsmController(CobotGearController):
 
     def step(self, state: ControlState) -> ControlOutput:
         p = self.params
-        robot = state.robot
         t = state.t_s
-        hand = self.gate.accept(state.hand, t)
-        tcp = v3(robot.tcp_in_base)
-        q_list = robot.q.tolist()
-        if hand is None or not finite(tcp) or not finite(q_list):
+        inputs = self._checked_inputs(state)
+        if inputs is None:
             return self._protective_stop(t)
-        self._lost_since = None
+        hand, tcp, q_list = inputs
         d_ro = norm(sub(hand, tcp))
         separation = d_ro - p.ssm_separation_offset_m
         v = position_velocity(
