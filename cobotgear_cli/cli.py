@@ -167,7 +167,7 @@ def _register_run(name: str, doc: str) -> None:
         resume: ResumeOpt = False,
         controller: ControllerOpt = None,
     ) -> None:
-        sets = _render(set_, render) + ([f"controller.kind={controller}"] if controller else [])
+        sets = _overrides(set_, render, controller)
         _run_experiment(name, config, sets, seed, out, None, None, workers, resume)
 
     command.__doc__ = doc
@@ -178,8 +178,13 @@ for _name, _doc in RUN_COMMANDS.items():
     _register_run(_name, _doc)
 
 
-def _render(sets: list[str] | None, render: bool) -> list[str]:
-    return [*(sets or []), *(["sim.render_fps=4"] if render else [])]
+def _overrides(sets: list[str] | None, render: bool, controller: str | None) -> list[str]:
+    """The --set items plus those that --render and --controller stand for."""
+    return [
+        *(sets or []),
+        *(["sim.render_fps=4"] if render else []),
+        *([f"controller.kind={controller}"] if controller else []),
+    ]
 
 
 def _parse_values(text: str | None) -> list[float] | None:
@@ -210,7 +215,7 @@ def sweep(
         vals = _parse_values(values)
     except CobotGearError as exc:
         _fail(exc)
-    sets = [*(set_ or []), *([f"controller.kind={controller}"] if controller else [])]
+    sets = _overrides(set_, False, controller)
     _run_experiment("point-to-point", config, sets, seed, out, param, vals, workers, resume)
 
 
