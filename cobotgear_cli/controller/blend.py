@@ -10,6 +10,13 @@ exponential (docs/interpretation.md, I2 and I3). The reading is ``params.blend``
   drive takes over, decaying outward;
 - ``exp_length``: w = exp(-rho / lambda), "tau = 20 cm^-1" read as the decay length
   lambda = 20 cm (``blend_length_m``).
+
+With ``blend_taper_m`` = b > 0 (I24, default 0.05 m) the weight fades in linearly over
+the outer band of the zone (b at most (d_AT - d_ACT) / 2):
+w_c = w(rho) min(1, (d_AT - rho) / b), 0 at d_AT and the
+printed w from d_AT - b inward. As printed (b = 0), w jumps from 0 (position control,
+rho > d_AT) to w(d_AT) (0.38 for the default reading) as the robot enters the zone, and
+the command jumps with it.
 """
 
 from __future__ import annotations
@@ -21,15 +28,22 @@ from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.controller.vec3 import Vec3
 
 
-def blend_weight(rho_m: float, params: ControllerParams) -> float:
-    """The avoidance weight w in [0, 1]; non-increasing in rho."""
+def _raw_weight(rho_m: float, params: ControllerParams) -> float:
     rho = rho_m if rho_m > 0.0 else 0.0
     if params.blend == "exp_rate":
-        w = math.exp(-params.tau_per_m * rho)
-    elif params.blend == "exp_rate_shifted":
-        w = math.exp(-params.tau_per_m * max(rho - params.d_act, 0.0))
-    else:
-        w = math.exp(-rho / params.blend_length_m)
+        return math.exp(-params.tau_per_m * rho)
+    if params.blend == "exp_rate_shifted":
+        return math.exp(-params.tau_per_m * max(rho - params.d_act, 0.0))
+    return math.exp(-rho / params.blend_length_m)
+
+
+def blend_weight(rho_m: float, params: ControllerParams) -> float:
+    """The avoidance weight w in [0, 1]; non-increasing in rho; with a taper band
+    (``blend_taper_m`` > 0) it is 0 at rho = d_AT (I24)."""
+    w = _raw_weight(rho_m, params)
+    band = min(params.blend_taper_m, 0.5 * (params.d_at - params.d_act))
+    if band > 0.0:
+        w *= min(1.0, max(params.d_at - rho_m, 0.0) / band)
     return min(max(w, 0.0), 1.0)
 
 

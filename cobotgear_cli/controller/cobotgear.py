@@ -28,7 +28,18 @@ from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.controller.position import position_error, position_velocity
 from cobotgear_cli.controller.repulsive import repulsive_force, repulsive_velocity
 from cobotgear_cli.controller.state import ControlState, JointLimits
-from cobotgear_cli.controller.vec3 import ZERO, Vec3, dot, finite, norm, saturate, scale, sub, v3
+from cobotgear_cli.controller.vec3 import (
+    ZERO,
+    Vec3,
+    closest_on_segment,
+    dot,
+    finite,
+    norm,
+    saturate,
+    scale,
+    sub,
+    v3,
+)
 from cobotgear_cli.controller.velocity import HandVelocityPredictor
 
 _DOWN: Vec3 = (0.0, 0.0, -1.0)
@@ -68,13 +79,13 @@ class CobotGearController(SafeController):
         if self.predictor is not None:
             self.predictor.reset()
         self._last_v: Vec3 = ZERO
-        self._base_ref: Vec3 | None = None
+        self._senses: tuple[float, float] | None = None
 
     @property
-    def base_reference(self) -> Vec3 | None:
-        """The latched reference of the c rule (``c_rule = "latched"``), None outside an
-        avoidance episode."""
-        return self._base_ref
+    def latched_senses(self) -> tuple[float, float] | None:
+        """The rotation senses (c1, c2) of eqs. (7) and (10) latched for the current
+        avoidance episode (``c_rule = "latched"``, I21); None outside one."""
+        return self._senses
 
     def step(self, state: ControlState) -> ControlOutput:
         p = self.params
@@ -83,14 +94,15 @@ class CobotGearController(SafeController):
         inputs = self.checked_inputs(state)
         if inputs is None:
             self.selector.select(None, 0.0)
-            self._base_ref = None
+            self._senses = None
             self._last_v = ZERO
             return self.protective_stop(t)
         hand, tcp, q_list = inputs
         if self.predictor is not None:
             hand = self.predictor.predict(hand, self.gate.stamp_s)
 
-        x_ro = sub(hand, tcp)
+        x_r = self._robot_point(state, hand, tcp)
+        x_ro = sub(hand, x_r)
         d_ro = norm(x_ro)
         n_ro = scale(x_ro, 1.0 / d_ro) if d_ro > 1e-9 else _DOWN
 
@@ -106,26 +118,30 @@ class CobotGearController(SafeController):
         speed_r = norm(v_r)
         v_dir = v_r if speed_r > p.v_rest_mps else v_pc  # v_R undefined at rest (I5)
         cos_angle = self._cos_obstacle_angle(v_r, v_pc, n_ro)
+        if p.goal_first and norm(error) < d_ro:
+            cos_angle = -1.0  # I23: the hand is not between the robot and its goal
 
         mode = self.selector.select(d_ro, cos_angle)  # Fig. 2
         if mode is Mode.AVOID_TYPE1 and not self.obstacle_types:
             mode = Mode.AVOID_TYPE2
         if mode is Mode.FREE_DRIVE:
-            self._base_ref = None
+            self._senses = None
             return self._free_drive(d_ro, t)
 
         weight = 0.0
         degenerate = False
         if mode is Mode.POSITION:
-            self._base_ref = None
+            self._senses = None
             v = v_pc
         else:
             dist_goal = norm(error)
             n_rg = scale(error, -1.0 / dist_goal) if dist_goal > 1e-9 else ZERO
             imminent = mode is Mode.AVOID_TYPE1
-            toward_base = self._toward_base(tcp, imminent)
-            force = repulsive_force(imminent, n_ro, d_ro, v_dir, n_rg, toward_base, p)
+            toward_base = self._toward_base(tcp)
+            force = repulsive_force(imminent, n_ro, d_ro, v_dir, n_rg, toward_base, p, self._senses)
             degenerate = force.degenerate
+            if p.c_rule == "latched" and self._senses is None and not degenerate:
+                self._senses = force.senses  # I21: the sense is kept for the episode
             v_rep = repulsive_velocity(v_r, force.total, p)  # eqs. (12), (15)
             if self.predictor is not None:
                 ex = self.predictor.back_off(n_ro)
@@ -158,18 +174,22 @@ class CobotGearController(SafeController):
             speed_cls = norm(v_pc)
         return dot(v_cls, n_ro) / speed_cls if speed_cls > p.v_rest_mps else -1.0
 
-    def _toward_base(self, tcp: Vec3, imminent: bool) -> Vec3:
+    def _robot_point(self, state: ControlState, hand: Vec3, tcp: Vec3) -> Vec3:
+        """x_R of eqs. (4)-(16) (m): the TCP, or with ``robot_point = "rigid_end"`` the
+        point of the rigid end (wrist 3 joint to TCP) nearest to the hand (I22). With the
+        tool orientation held, every point of it moves with the TCP's translation, so v_rep
+        applies as is."""
+        wrist = state.robot.wrist_in_base
+        if self.params.robot_point == "tcp" or wrist is None:
+            return tcp
+        start = v3(wrist)
+        return closest_on_segment(start, tcp, hand) if finite(start) else tcp
+
+    def _toward_base(self, tcp: Vec3) -> Vec3:
         """The reference "toward the robot base" of the c1/c2 rule (eqs. 7 and 10, m)."""
-        p = self.params
-        if p.base_reference == "axis":  # toward the base's vertical axis
-            toward_base = (-tcp[0], -tcp[1], 0.0)
-        else:  # toward the base origin, -x_R as printed
-            toward_base = (-tcp[0], -tcp[1], -tcp[2])
-        if p.c_rule == "latched":
-            if self._base_ref is None and imminent:
-                self._base_ref = toward_base
-            toward_base = self._base_ref or toward_base
-        return toward_base
+        if self.params.base_reference == "axis":  # toward the base's vertical axis
+            return (-tcp[0], -tcp[1], 0.0)
+        return (-tcp[0], -tcp[1], -tcp[2])  # toward the base origin, -x_R as printed
 
     def _free_drive(self, d_ro: float, t_s: float) -> ControlOutput:
         """Zero joint speeds; the robot switches to gravity-compensated torque control."""

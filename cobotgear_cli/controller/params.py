@@ -19,6 +19,7 @@ AngleVelocity = Literal["measured", "commanded", "nominal"]
 CRule = Literal["per_tick", "latched"]
 BaseReference = Literal["origin", "axis"]
 RotationPlane = Literal["printed", "horizontal"]
+RobotPoint = Literal["tcp", "rigid_end"]
 
 
 class SsmParams(BaseModel):
@@ -66,6 +67,14 @@ class ControllerParams(BaseModel):
     blend: BlendForm = Field(
         "exp_length", description="reading of the blend weight of eqs. (13) and (16)"
     )
+    blend_taper_m: float = Field(
+        0.05,
+        ge=0.0,
+        le=1.0,
+        description="the blend weight fades in over this outer band of the zone, so the "
+        "command does not jump at d_AT (I24), m, at most half the zone (d_AT - d_ACT) / 2; "
+        "0 is the printed blend",
+    )
     tanh_form: TanhForm = Field("norm", description="reading of tanh in eq. (2)")
     k_pc1: float = Field(0.2, gt=0.0, le=2.0, description="position gain k_PC1, m/s")
     k_pc2: float = Field(23.26, gt=0.0, le=1000.0, description="position gain k_PC2, 1/m")
@@ -99,6 +108,16 @@ class ControllerParams(BaseModel):
         "latched",
         description="reference of the c1/c2 rule: the TCP-to-base direction -x_R of every "
         "tick (printed), or the one at the first type-1 tick of the avoidance episode",
+    )
+    robot_point: RobotPoint = Field(
+        "rigid_end",
+        description="x_R of the avoidance law: the TCP (printed), or the point of the rigid "
+        "end (wrist 3 joint to TCP: wrist 3 link and tool) nearest to the hand (I22)",
+    )
+    goal_first: bool = Field(
+        True,
+        description="an obstacle farther than the goal is never imminent (type 2), so no "
+        "rotational force acts once the goal is the nearer of the two (I23; paper: off)",
     )
     k_ori: float = Field(2.0, ge=0.0, le=50.0, description="orientation-hold gain, 1/s")
     omega_max_radps: float = Field(0.5, gt=0.0, le=10.0, description="tool angular speed cap")

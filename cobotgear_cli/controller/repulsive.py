@@ -56,8 +56,19 @@ def toward_base_perpendicular(n_ro: Sequence[float], toward_base: Sequence[float
     raise AssertionError("unreachable: two orthogonal axes are never both parallel to n")
 
 
+def _sense(direction: Vec3, toward_base: Sequence[float], sense: float | None) -> float:
+    """The constant c of eqs. (7) and (10): +1 when ``direction`` points toward the base
+    (angle below pi/2), else -1; a latched ``sense`` (I21) replaces the rule."""
+    if sense is not None:
+        return sense
+    return 1.0 if dot(direction, v3(toward_base)) > 0.0 else -1.0
+
+
 def rotational_direction(
-    aux: Sequence[float], n_ro: Sequence[float], toward_base: Sequence[float]
+    aux: Sequence[float],
+    n_ro: Sequence[float],
+    toward_base: Sequence[float],
+    sense: float | None = None,
 ) -> RotationalTerm:
     """Eqs. (5)-(6) and (8)-(9) with the c rule: the oriented unit vector c * n_b.
 
@@ -66,7 +77,7 @@ def rotational_direction(
     below pi/2, else -1. When aux is (nearly) parallel to n_RO, or zero, a and b vanish:
     the head-on case that the type-1 branch exists for. Then the direction is the one
     perpendicular to n_RO that points most toward the base (docs/interpretation.md, I4),
-    which is what the c rule selects anyway.
+    which is what the c rule selects anyway. ``sense`` given: c is that value (I21).
     """
     aux3, n = v3(aux), v3(n_ro)
     b = cross(cross(aux3, n), n)
@@ -75,11 +86,13 @@ def rotational_direction(
     if size < 1e-12 or norm_b <= 1e-6 * size:
         return RotationalTerm(toward_base_perpendicular(n, toward_base), 1.0, True)
     n_b = scale(b, 1.0 / norm_b)
-    c = 1.0 if dot(n_b, v3(toward_base)) > 0.0 else -1.0
+    c = _sense(n_b, toward_base, sense)
     return RotationalTerm(scale(n_b, c), c, False)
 
 
-def horizontal_direction(n_ro: Sequence[float], toward_base: Sequence[float]) -> RotationalTerm:
+def horizontal_direction(
+    n_ro: Sequence[float], toward_base: Sequence[float], sense: float | None = None
+) -> RotationalTerm:
     """The ``rotation_plane = "horizontal"`` reading: the unit vector perpendicular to both
     n_RO and the base z axis (a rotation about the vertical through the obstacle), its sign
     chosen by the same c rule. Degenerates to the printed fallback when n_RO is vertical.
@@ -90,18 +103,20 @@ def horizontal_direction(n_ro: Sequence[float], toward_base: Sequence[float]) ->
     if length < 1e-6:
         return RotationalTerm(toward_base_perpendicular(n, toward_base), 1.0, True)
     h = scale(h, 1.0 / length)
-    c = 1.0 if dot(h, v3(toward_base)) > 0.0 else -1.0
+    c = _sense(h, toward_base, sense)
     return RotationalTerm(scale(h, c), c, False)
 
 
 class RepulsiveForce(NamedTuple):
-    """F_rep (eq. 11 for type 1, eq. 14 for type 2) and its parts."""
+    """F_rep (eq. 11 for type 1, eq. 14 for type 2), its parts, and the constants c1, c2
+    of eqs. (7) and (10) that oriented F_rep2 and F_rep3 (None for type 2)."""
 
     total: Vec3
     f1: Vec3
     f2: Vec3
     f3: Vec3
     degenerate: bool
+    senses: tuple[float, float] | None = None
 
 
 def repulsive_force(
@@ -112,25 +127,30 @@ def repulsive_force(
     n_rg: Sequence[float],
     toward_base: Sequence[float],
     params: ControllerParams,
+    senses: tuple[float, float] | None = None,
 ) -> RepulsiveForce:
     """F_rep: eq. (11) F1 + F2 + F3 for an imminent (type 1) obstacle, eq. (14) F1 otherwise.
 
     ``v_dir`` is the TCP velocity used for a_1 (eq. 5), ``n_rg`` the unit TCP-to-goal
     vector used for a_2 (eq. 8), ``toward_base`` the reference of the c rule (-x_R).
+    ``senses``: latched (c1, c2) that replace the c rule (I21), or None for the rule.
     """
     f1 = f_rep1(n_ro, rho_m, params)
     if not imminent:
         return RepulsiveForce(f1, f1, ZERO, ZERO, False)
     r = clamp_rho(rho_m, params)
     inv_r2 = 1.0 / (r * r)
+    c1, c2 = senses if senses is not None else (None, None)
     if params.rotation_plane == "horizontal":
-        t2 = t3 = horizontal_direction(n_ro, toward_base)
+        t2 = horizontal_direction(n_ro, toward_base, c1)
+        t3 = horizontal_direction(n_ro, toward_base, c2)
     else:
-        t2 = rotational_direction(v_dir, n_ro, toward_base)
-        t3 = rotational_direction(n_rg, n_ro, toward_base)
+        t2 = rotational_direction(v_dir, n_ro, toward_base, c1)
+        t3 = rotational_direction(n_rg, n_ro, toward_base, c2)
     f2 = scale(t2.direction, params.k_ca2 * inv_r2)  # eq. (7)
     f3 = scale(t3.direction, params.k_ca3 * inv_r2)  # eq. (10)
-    return RepulsiveForce(add(add(f1, f2), f3), f1, f2, f3, t2.degenerate or t3.degenerate)
+    total = add(add(f1, f2), f3)
+    return RepulsiveForce(total, f1, f2, f3, t2.degenerate or t3.degenerate, (t2.c, t3.c))
 
 
 def repulsive_velocity(

@@ -32,6 +32,7 @@ class TcpKinematics(Protocol):
     tcp_rot_in_base: np.ndarray
     jacobian_in_base: np.ndarray
     manipulability: float
+    wrist_in_base: np.ndarray
 
 
 @dataclass(frozen=True, slots=True)
@@ -40,7 +41,10 @@ class RobotState:
 
     ``jacobian_in_base`` is the 6x6 TCP Jacobian, linear rows first, expressed in the base
     frame at the TCP origin (pinocchio's LOCAL_WORLD_ALIGNED, rotated into ``base``);
-    ``manipulability`` is |det J| (the robot model knows a closed form).
+    ``manipulability`` is |det J| (the robot model knows a closed form);
+    ``wrist_in_base`` is the wrist 3 joint's origin: the wrist 3 link and the tool (the rigid
+    end that translates with the TCP while the tool orientation is held) lie on the segment
+    from it to the TCP.
     """
 
     q: np.ndarray
@@ -50,6 +54,7 @@ class RobotState:
     jacobian_in_base: np.ndarray
     tcp_velocity_in_base: np.ndarray
     manipulability: float
+    wrist_in_base: np.ndarray | None = None
 
     @classmethod
     def from_kinematics(cls, q: np.ndarray, dq: np.ndarray, kin: TcpKinematics) -> RobotState:
@@ -63,6 +68,7 @@ class RobotState:
             kin.jacobian_in_base,
             kin.jacobian_in_base[:3] @ dq,
             kin.manipulability,
+            kin.wrist_in_base,
         )
 
     @classmethod

@@ -63,3 +63,14 @@ def saturate(v: Vec3, limit: float) -> Vec3:
     """``v`` scaled down to norm ``limit`` when longer (direction kept)."""
     n = norm(v)
     return scale(v, limit / n) if n > limit else v
+
+
+def closest_on_segment(a: Vec3, b: Vec3, p: Vec3) -> Vec3:
+    """The point of the segment from ``a`` to ``b`` nearest to ``p`` (``a`` when a = b)."""
+    ab = sub(b, a)
+    length2 = dot(ab, ab)
+    if length2 <= 1e-18:
+        return a
+    s = dot(sub(p, a), ab) / length2
+    s = 0.0 if s < 0.0 else (1.0 if s > 1.0 else s)
+    return (a[0] + s * ab[0], a[1] + s * ab[1], a[2] + s * ab[2])

@@ -35,12 +35,15 @@ JOINT_NAMES = (
 
 @dataclass(frozen=True, slots=True)
 class Kinematics:
-    """TCP pose, Jacobian and manipulability at one configuration, in the base frame."""
+    """TCP pose, Jacobian and manipulability at one configuration, in the base frame;
+    ``wrist_in_base`` is the wrist 3 joint's origin (m): the wrist 3 link and the tool, the
+    rigid end that translates with the TCP, lie on the segment from it to the TCP."""
 
     tcp_in_base: np.ndarray
     tcp_rot_in_base: np.ndarray
     jacobian_in_base: np.ndarray
     manipulability: float
+    wrist_in_base: np.ndarray
 
 
 def ur_manipulability(q: np.ndarray, a2: float, a3: float, d5: float) -> float:
@@ -112,11 +115,14 @@ class UR10Model:
         pin.forwardKinematics(m, d, q)
         pose = pin.updateFramePlacement(m, d, self.tcp_frame)
         jac = pin.computeFrameJacobian(m, d, q, self.tcp_frame, pin.LOCAL_WORLD_ALIGNED)
+        tcp = self._r_bw @ (pose.translation - self._t_wb)
+        rot = self._r_bw @ pose.rotation
         return Kinematics(
-            self._r_bw @ (pose.translation - self._t_wb),
-            self._r_bw @ pose.rotation,
+            tcp,
+            rot,
             self._big_r @ jac,
             ur_manipulability(q, self._a2, self._a3, self._d5),
+            self._r_bw @ (d.oMi[6].translation - self._t_wb),
         )
 
     def frame_position_in_base(self, q: np.ndarray, frame: str) -> np.ndarray:

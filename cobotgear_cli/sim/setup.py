@@ -139,9 +139,34 @@ def check_start_clear(
     cfg: ExperimentConfig, scenario: Placement, q0: np.ndarray, hand: HandMotion
 ) -> None:
     """Refuse a human that overlaps the robot (links or tool) at the start pose ``q0``."""
+    _check_clear(cfg, scenario, q0, hand, "start pose", "task.start")
+
+
+def check_goal_clear(
+    cfg: ExperimentConfig, scenario: Placement, q0: np.ndarray, hand: HandMotion
+) -> None:
+    """Refuse a static hand that overlaps the robot at the goal pose of a point-to-point
+    task (IK of ``task.goal`` seeded from ``q0``, the branch the controller follows): no
+    controller could reach that goal without touching the hand."""
+    if cfg.task.kind != "point_to_point" or cfg.human.motion != "static":
+        return
+    model = robot_model(tuple(cfg.robot.tool_offset))
+    goal = np.array(cfg.task.goal)
+    q_goal = model.inverse_kinematics(goal, model.tool_down_rotation(np.array(cfg.task.start)), q0)
+    _check_clear(cfg, scenario, q_goal, hand, "goal pose", "task.goal")
+
+
+def _check_clear(
+    cfg: ExperimentConfig,
+    scenario: Placement,
+    q: np.ndarray,
+    hand: HandMotion,
+    pose: str,
+    other_key: str,
+) -> None:
     h = cfg.human
     w = world_for(cfg)
-    place_human(w, q0, hand, h)
+    place_human(w, q, hand, h)
     clearance = w.clearance_m()
     if clearance <= 0.0:
         if h.motion != "static":
@@ -151,6 +176,6 @@ def check_start_clear(
         else:
             key = f"human.placements '{scenario.name}'"
         raise ConfigError(
-            f"{key}: the human overlaps the robot at the start pose (clearance "
-            f"{clearance * 1000:.0f} mm); move the hand or task.start"
+            f"{key}: the human overlaps the robot at the {pose} (clearance "
+            f"{clearance * 1000:.0f} mm); move the hand or {other_key}"
         )

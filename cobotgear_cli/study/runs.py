@@ -21,6 +21,7 @@ from cobotgear_cli.config import SWEEP_KEYS, ExperimentConfig, with_value
 from cobotgear_cli.errors import ConfigError, Interrupted
 from cobotgear_cli.outputs import git_commit, package_versions, write_json
 from cobotgear_cli.sim.setup import (
+    check_goal_clear,
     check_start_clear,
     human_motion,
     robot_model,
@@ -106,6 +107,7 @@ def plan(
         for sc in cfg.human.scenarios():
             hand = human_motion(cfg, sc, seed)  # validates reaches and replay files
             check_start_clear(cfg, sc, q0, hand)
+            check_goal_clear(cfg, sc, q0, hand)
             rid = _run_id(cfg, sc.name, seed)
             runs.append(RunSpec(rid, cfg.experiment.name, sc, cfg, seed))
     return Plan(config.experiment.name, sweep or "none", tuple(runs), out_dir)

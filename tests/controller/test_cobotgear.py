@@ -27,7 +27,14 @@ def make_state(q, dq, hand, t=0.0, stamp=0.0, valid=True, goal=GOAL):
     return ControlState(
         t,
         RobotState(
-            q, dq, k.tcp_in_base, k.tcp_rot_in_base, k.jacobian_in_base, v, k.manipulability
+            q,
+            dq,
+            k.tcp_in_base,
+            k.tcp_rot_in_base,
+            k.jacobian_in_base,
+            v,
+            k.manipulability,
+            k.wrist_in_base,
         ),
         HandEstimate(np.asarray(hand, dtype=float), stamp, valid),
         goal,
@@ -124,16 +131,15 @@ def test_near_singular_configurations_stay_within_limits():
         assert np.all(np.abs(out.dq_radps) <= LIMITS.speed_radps)
 
 
-def test_latched_base_reference_is_kept_through_an_episode():
+def test_latched_sense_is_kept_through_an_episode_and_forgotten_outside():
     p = ControllerParams(c_rule="latched")
     c = CobotGearController(p, LIMITS)
     tcp = MODEL.kinematics(Q0).tcp_in_base
     c.step(make_state(Q0, np.zeros(6), tcp + np.array([0.12, 0.0, 0.0])))
-    ref = c.base_reference
-    assert ref is not None and np.allclose(ref, (-tcp[0], -tcp[1], 0.0))  # base axis
+    assert c.latched_senses in {(1.0, 1.0), (-1.0, -1.0)}
     # leaving the zone forgets it (the hand moves 0.23 m in 0.1 s: under the jump gate)
     c.step(make_state(Q0, np.zeros(6), tcp + np.array([0.35, 0.0, 0.0]), t=0.1, stamp=0.1))
-    assert c.base_reference is None
+    assert c.latched_senses is None
 
 
 def test_protective_stop_ramps_to_zero_and_resumes():
