@@ -53,6 +53,7 @@ class RunSummary:
     human_objects_placed: float = float("nan")
     task_time_s: float = float("nan")
     baseline_task_time_s: float = float("nan")
+    baseline_duration_s: float = float("nan")
     collisions: int = 0
     env_collisions: int = 0
     free_drive_entries: int = 0
@@ -137,6 +138,7 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         human_objects_placed=_num(outcome.progress.human_objects_placed),
         task_time_s=_task_time(outcome),
         baseline_task_time_s=_task_time(baseline) if baseline is not None else float("nan"),
+        baseline_duration_s=_duration(baseline) if baseline is not None else float("nan"),
         collisions=outcome.contacts.events,
         env_collisions=outcome.contacts.env_events,
         free_drive_entries=sum(b == Mode.FREE_DRIVE.value and a != b for a, b in pairwise(modes)),

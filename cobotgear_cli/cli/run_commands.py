@@ -33,6 +33,8 @@ RUN_COMMANDS = {
     "shared area.",
     "pick-and-place": "Section V: robot and person each move their four objects from a "
     "shared rack to their box.",
+    "geometries": "The geometry suite: start, goal and a static hand in every direction; "
+    "each case must reach its goal without contact in at most 3x the unobstructed time.",
 }
 POINT_COLUMNS = [
     "run_id",
@@ -77,6 +79,13 @@ def _experiment(req: ExperimentRequest) -> None:
         f"wrote {p.out_dir}/summary.csv, {len(p.runs)} traces, {pngs} "
         f"in {time.perf_counter() - t0:.1f} s"
     )
+    if done.geometry is not None:
+        g = done.geometry
+        failed = ", ".join(g.loc[~g["passes"], "case"]) or "none"
+        typer.echo(
+            f"geometry suite: {int(g['passes'].sum())} of {len(g)} cases pass (failed: "
+            f"{failed}); wrote {p.out_dir}/geometry.csv and geometry.md"
+        )
 
 
 def _run_command(name: str, doc: str):

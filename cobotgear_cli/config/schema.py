@@ -6,6 +6,7 @@ UR's base frame (m). Loading and overrides: ``config/loading.py``.
 from __future__ import annotations
 
 import math
+from typing import Literal
 
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
@@ -34,6 +35,11 @@ class ExperimentMeta(_Model):
     name: str
     description: str = ""
     seed: int = Field(0, ge=0, le=2**32 - 1)
+    checks: Literal["", "geometry"] = Field(
+        "",
+        description="'geometry': also simulate every run without the human and write the "
+        "geometry suite's pass/fail table (analysis/geometry.py)",
+    )
 
 
 class TaskConfig(_Model):
@@ -141,13 +147,19 @@ class SimConfig(_Model):
 
 
 class Placement(_Model):
-    """A named hand placement (centre, base frame, m)."""
+    """A named hand placement (centre, base frame, m); ``start`` and ``goal`` (m), when
+    given, replace the task's for this placement (the geometry suite's cases)."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9_\-]+$")
     position: Vec3
     figure: str = ""
+    start: Vec3 | None = None
+    goal: Vec3 | None = None
 
-    _v = field_validator("position")(_finite_vec)
+    @field_validator("position", "start", "goal")
+    @classmethod
+    def _finite(cls, v: Vec3 | None) -> Vec3 | None:
+        return None if v is None else _finite_vec(v)
 
 
 class Reach(_Model):

@@ -6,6 +6,7 @@ from pathlib import Path
 
 from cobotgear_cli.errors import InputFileError
 from cobotgear_cli.report.common import SUMMARY_COLUMNS, read_csv
+from cobotgear_cli.report.geometry import draw_geometry
 from cobotgear_cli.report.task_figures import draw_task
 from cobotgear_cli.report.xy_paths import draw_xy_paths
 
@@ -17,6 +18,8 @@ def draw_all(results_dir: Path) -> list[Path]:
     )
     if summary is None:
         raise InputFileError(f"{results_dir}: not a results directory")
+    if (results_dir / "geometry.csv").is_file():
+        return draw_geometry(results_dir)
     if set(summary["experiment"]) <= {"point-to-point"}:
         return draw_xy_paths(results_dir)
     return draw_task(results_dir, summary)

@@ -8,10 +8,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import pandas as pd
+
 from cobotgear_cli.analysis.metrics import RunSummary
 from cobotgear_cli.config import load_config
 from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.report.figures import draw_all
+from cobotgear_cli.study.geometry import write_geometry
 from cobotgear_cli.study.runs import ExperimentResult, Plan, execute, finished_rows, plan
 
 
@@ -38,6 +41,7 @@ class ExperimentRun:
 
     result: ExperimentResult
     figures: tuple[Path, ...]
+    geometry: pd.DataFrame | None = None
 
 
 def plan_request(req: ExperimentRequest) -> Plan:
@@ -66,4 +70,7 @@ def run_experiment(
 ) -> ExperimentRun:
     """Execute the plan and draw its figures from the CSVs just written."""
     result = execute(p, workers=workers, on_done=on_done, resume=resume)
-    return ExperimentRun(result, tuple(draw_all(p.out_dir)))
+    geometry = None
+    if p.runs and p.runs[0].config.experiment.checks == "geometry":
+        geometry = write_geometry(p, result.summary)
+    return ExperimentRun(result, tuple(draw_all(p.out_dir)), geometry)

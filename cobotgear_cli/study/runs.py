@@ -14,10 +14,11 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from cobotgear_cli.analysis.metrics import RunSummary
-from cobotgear_cli.config import SWEEP_KEYS, ExperimentConfig, with_value
+from cobotgear_cli.config import SWEEP_KEYS, ExperimentConfig, Placement, with_value, with_values
 from cobotgear_cli.errors import ConfigError, Interrupted
 from cobotgear_cli.outputs import git_commit, package_versions, write_json
 from cobotgear_cli.sim.setup import (
@@ -100,17 +101,42 @@ def plan(
     """Resolve the runs of a single run (``sweep=None``) or a sweep; raise ConfigError."""
     seed = config.experiment.seed if seed is None else seed
     configs = [config] if sweep is None else sweep_configs(config, sweep, values)
-    model = robot_model(tuple(config.robot.tool_offset))
-    q0, _ = start_configuration(model, config)  # raises UnreachableError (a ConfigError)
     runs = []
-    for cfg in configs:  # a sweep varies controller keys only: one start pose for all
+    for cfg in configs:  # a sweep varies controller keys only
         for sc in cfg.human.scenarios():
-            hand = human_motion(cfg, sc, seed)  # validates reaches and replay files
-            check_start_clear(cfg, sc, q0, hand)
-            check_goal_clear(cfg, sc, q0, hand)
-            rid = _run_id(cfg, sc.name, seed)
-            runs.append(RunSpec(rid, cfg.experiment.name, sc, cfg, seed))
+            run_cfg = _with_task_of(cfg, sc)
+            q0 = _start_pose(run_cfg)
+            hand = human_motion(run_cfg, sc, seed)  # validates reaches and replay files
+            check_start_clear(run_cfg, sc, q0, hand)
+            check_goal_clear(run_cfg, sc, q0, hand)
+            rid = _run_id(run_cfg, sc.name, seed)
+            runs.append(RunSpec(rid, cfg.experiment.name, sc, run_cfg, seed))
     return Plan(config.experiment.name, sweep or "none", tuple(runs), out_dir)
+
+
+def _with_task_of(cfg: ExperimentConfig, sc: Placement) -> ExperimentConfig:
+    """``cfg`` with the placement's own start and goal (the geometry suite), if it has any."""
+    values = {k: list(v) for k, v in (("task.start", sc.start), ("task.goal", sc.goal)) if v}
+    if not values:
+        return cfg
+    where = f"human.placements '{sc.name}'"
+    try:
+        return with_values(cfg, values)
+    except ConfigError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+
+
+def _start_pose(cfg: ExperimentConfig) -> np.ndarray:
+    """The start configuration (IK), cached per start point and tool: raises
+    UnreachableError (a ConfigError) naming the key."""
+    key = cfg.model_dump_json(include={"task", "robot"})
+    if key not in _START_POSES:
+        model = robot_model(tuple(cfg.robot.tool_offset))
+        _START_POSES[key] = start_configuration(model, cfg)[0]
+    return _START_POSES[key]
+
+
+_START_POSES: dict[str, np.ndarray] = {}
 
 
 class _Job:
@@ -120,8 +146,10 @@ class _Job:
         self.sweep = sweep
 
     def __call__(self, spec: RunSpec) -> RunResult:
-        is_task = spec.config.task.kind != "point_to_point"
-        return simulate_run(spec, self.sweep, snapshot=is_task, with_baseline=is_task)
+        cfg = spec.config
+        is_task = cfg.task.kind != "point_to_point"
+        baseline = is_task or cfg.experiment.checks == "geometry"
+        return simulate_run(spec, self.sweep, snapshot=is_task, with_baseline=baseline)
 
 
 def finished_rows(p: Plan) -> dict[str, dict]:

@@ -1,0 +1,76 @@
+"""The geometry suite's pass criteria (``experiments/geometries.toml``, issue "no traps").
+
+A case is a start, a goal and a static hand. It passes when, with the human present,
+
+- the goal is reached within ``GOAL_TOLERANCE_M`` (``reached_goal`` and ``final_error_m``);
+- there is no contact at all (``contact_steps == 0``), since every case runs at
+  d_AT >= ``NO_CONTACT_D_AT_M``;
+- the time to reach the goal is at most ``MAX_TIME_RATIO`` times the time without the
+  human (``duration_s / baseline_duration_s``);
+- and the run did not stall (``stalled``).
+"""
+
+from __future__ import annotations
+
+import pandas as pd
+
+GOAL_TOLERANCE_M = 0.01
+NO_CONTACT_D_AT_M = 0.2
+MAX_TIME_RATIO = 3.0
+
+GEOMETRY_COLUMNS = (
+    "case",
+    "start",
+    "goal",
+    "hand",
+    "final_error_m",
+    "contact_steps",
+    "min_clearance_m",
+    "duration_s",
+    "baseline_duration_s",
+    "time_ratio",
+    "stalled",
+    "reached",
+    "no_contact",
+    "in_time",
+    "passes",
+)
+
+
+def _vec(row: pd.Series, prefix: str) -> str:
+    return "(" + ", ".join(f"{float(row[f'{prefix}_{a}']):g}" for a in "xyz") + ")"
+
+
+def geometry_checks(summary: pd.DataFrame, cases: dict[str, tuple[tuple, tuple]]) -> pd.DataFrame:
+    """One row per case of ``summary`` (a geometry run's summary.csv) with each criterion
+    and the verdict. ``cases`` maps a case name to its (start, goal), in m."""
+    rows = []
+    for _, r in summary.iterrows():
+        start, goal = cases[str(r["scenario"])]
+        base = float(r["baseline_duration_s"])
+        ratio = float(r["duration_s"]) / base if base > 0 else float("inf")
+        stalled = bool(r["stalled"])
+        reached = bool(r["reached_goal"]) and float(r["final_error_m"]) <= GOAL_TOLERANCE_M
+        applies = float(r["d_at_m"]) >= NO_CONTACT_D_AT_M - 1e-12
+        no_contact = int(r["contact_steps"]) == 0 or not applies
+        in_time = ratio <= MAX_TIME_RATIO
+        rows.append(
+            {
+                "case": str(r["scenario"]),
+                "start": "(" + ", ".join(f"{v:g}" for v in start) + ")",
+                "goal": "(" + ", ".join(f"{v:g}" for v in goal) + ")",
+                "hand": _vec(r, "hand"),
+                "final_error_m": float(r["final_error_m"]),
+                "contact_steps": int(r["contact_steps"]),
+                "min_clearance_m": float(r["min_clearance_m"]),
+                "duration_s": float(r["duration_s"]),
+                "baseline_duration_s": base,
+                "time_ratio": ratio,
+                "stalled": stalled,
+                "reached": reached,
+                "no_contact": no_contact,
+                "in_time": in_time,
+                "passes": reached and no_contact and in_time and not stalled,
+            }
+        )
+    return pd.DataFrame(rows, columns=list(GEOMETRY_COLUMNS))
