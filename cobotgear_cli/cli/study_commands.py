@@ -1,4 +1,4 @@
-"""``reproduce``, ``evaluate``, ``faults``, ``bench`` and ``calibrate``."""
+"""``reproduce``, ``evaluate``, ``faults``, ``bench``, ``calibrate`` and ``ablate``."""
 
 from __future__ import annotations
 
@@ -41,13 +41,20 @@ class _PhaseBars:
 def reproduce(
     out: Annotated[Path, typer.Option("--out", help="results directory")] = Path("results"),
     workers: WorkersOpt = DEFAULT_WORKERS,
+    ablation: Annotated[
+        bool,
+        typer.Option(
+            "--ablation/--no-ablation",
+            help="also run `cobotgear ablate` into OUT/ablation (about 12x section III)",
+        ),
+    ] = True,
 ) -> None:
     """Run every experiment, draw every figure, and write the claims table (results/README.md)."""
     from cobotgear_cli.study.reproduce import run_reproduce
 
     bars = _PhaseBars()
     try:
-        res = run_reproduce(out=out, workers=workers, progress=bars)
+        res = run_reproduce(out=out, workers=workers, progress=bars, ablation=ablation)
     finally:
         bars.close()
     held = sum(c.holds for c in res.claims)
@@ -141,6 +148,31 @@ def calibrate(
     run_calibration(candidates=candidates, seed=seed, out=out, workers=workers)
 
 
+@boundary
+def ablate(
+    out: Annotated[Path, typer.Option("--out", help="ablation directory")] = Path(
+        "results/ablation"
+    ),
+    workers: WorkersOpt = DEFAULT_WORKERS,
+) -> None:
+    """Switch each reading of the paper back to the printed text (one at a time, then all)
+    and recheck every claim and the geometry suite: ablation.csv and ablation.md."""
+    from cobotgear_cli.study.ablation import run_ablation
+
+    bars = _PhaseBars()
+    try:
+        table = run_ablation(out, workers, progress=bars)
+    finally:
+        bars.close()
+    for r in table.itertuples():
+        typer.echo(
+            f"{r.variant:<12} claims {r.claims_held}/{r.claims_total}, geometry "
+            f"{r.geometry_passed}/{r.geometry_total}, section III runs changed "
+            f"{r.changed_runs}/{r.section3_runs}"
+        )
+    typer.echo(f"wrote {out}/ablation.csv and {out}/ablation.md")
+
+
 def register(app: typer.Typer) -> None:
-    for command in (reproduce, evaluate, faults, bench, calibrate):
+    for command in (reproduce, evaluate, faults, bench, calibrate, ablate):
         app.command()(command)

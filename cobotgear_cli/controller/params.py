@@ -59,7 +59,7 @@ class ControllerParams(BaseModel):
         1.1, ge=0.0, lt=90.0, description="hysteresis of the type-1/type-2 test, deg (paper: 0)"
     )
     tau_per_m: float = Field(
-        20.0, gt=0.0, le=1000.0, description="blend attenuation tau, 1/m (paper: 20 'cm^-1')"
+        20.0, gt=0.0, le=1e4, description="blend attenuation tau, 1/m (paper: 20 'cm^-1')"
     )
     blend_length_m: float = Field(
         0.2082, gt=0.0, le=10.0, description="decay length of the exp_length blend, m"

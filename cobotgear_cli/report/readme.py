@@ -29,6 +29,8 @@ class ReportParts:
     eval_md: str = ""
     eval_episodes: int = 0
     fault_md: str = ""
+    geometry_md: str = ""
+    ablation_md: str = ""
 
 
 def gains_text(c: ControllerParams) -> str:
@@ -98,6 +100,32 @@ began (ramp plus one control period). Details: `faults/faults.csv`, docs/safety.
 {md}"""
 
 
+def _geometry(md: str) -> str:
+    return f"""
+## Geometry suite (`cobotgear run geometries`): no traps, in any direction
+
+The default controller from a start to a goal past a static hand, in every direction of
+motion (`experiments/geometries.toml`; docs/controllers.md). Pass: the goal within 1 cm,
+no contact, at most 3x the time of the same move without the human, not stalled.
+Blue: the TCP path with the hand; grey: without it.
+
+![geometry suite](geometries/figures/geometry.png)
+
+{md}"""
+
+
+def _ablation(md: str) -> str:
+    return f"""
+## Ablation (`cobotgear ablate`): each reading back to the printed paper
+
+Each row switches one reading of docs/interpretation.md from the default back to the
+printed text (the last row: all of them at once) and reruns every claim above (section
+III: C1-C4 on the paper and family placements; tasks: T1-T5) and the geometry suite.
+"Section III runs changed": runs whose summary numbers differ from the default's at all.
+
+{md}"""
+
+
 def results_readme(r: ReportParts) -> str:
     """``results/README.md``."""
     section = ""
@@ -115,6 +143,10 @@ def results_readme(r: ReportParts) -> str:
         section += _evaluation(r.eval_md, r.eval_episodes)
     if r.fault_md:
         section += _faults(r.fault_md)
+    if r.geometry_md:
+        section += _geometry(r.geometry_md)
+    if r.ablation_md:
+        section += _ablation(r.ablation_md)
     return f"""# Results
 
 Everything in this directory was written by `cobotgear reproduce --out {r.out}`

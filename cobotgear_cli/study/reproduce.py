@@ -8,26 +8,27 @@ Writes under OUT (default ``results/``):
   of the start-goal segment, so that the claims are not checked on one point only;
 - ``triangle/``, ``pick-and-place/``, ``faults/``, ``evaluation/``: the human-in-the-loop
   tasks, the fault matrix and a small evaluation;
+- ``geometries/``: the geometry suite; ``ablation/``: each reading back to the printed
+  paper (``cobotgear ablate``);
 - ``claims.csv``, ``task_claims.csv`` and ``README.md``: the claims as measured.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-import pandas as pd
-
-from cobotgear_cli.analysis.claims import ClaimResult, check_all
+from cobotgear_cli.analysis.claims import ClaimResult
 from cobotgear_cli.analysis.comparison import comparison
 from cobotgear_cli.analysis.task_claims import task_claims
-from cobotgear_cli.config import ExperimentConfig, experiment_path, load_config
+from cobotgear_cli.config import experiment_path, load_config
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, git_commit
+from cobotgear_cli.report.ablation import ablation_markdown
 from cobotgear_cli.report.evaluation import comparison_markdown
 from cobotgear_cli.report.figures import draw_all
+from cobotgear_cli.report.geometry import geometry_markdown
 from cobotgear_cli.report.readme import (
     ReportParts,
     claims_block,
@@ -42,17 +43,15 @@ from cobotgear_cli.report.tables import (
     task_claims_table,
     task_markdown,
 )
-from cobotgear_cli.study.calibration.placements import placement_family
+from cobotgear_cli.study.ablation import run_ablation
 from cobotgear_cli.study.evaluate import evaluate
 from cobotgear_cli.study.faults import run_faults
-from cobotgear_cli.study.runs import Plan, execute, plan
+from cobotgear_cli.study.geometry import write_geometry
+from cobotgear_cli.study.runs import plan
+from cobotgear_cli.study.section3 import TASKS, Progress, run_plan, section3_claims
 
-PAPER_TYPE1 = {"in_path"}
 #: Episodes per controller of the small evaluation in ``make reproduce-figures``.
 EVAL_EPISODES = 10
-TASKS = ("triangle", "pick-and-place")
-
-Progress = Callable[[str, int, int], None]
 
 
 @dataclass(frozen=True, slots=True)
@@ -67,41 +66,12 @@ class ReproduceResult:
         return all(c.holds for c in self.claims + self.task_claims)
 
 
-def family_config(cfg: ExperimentConfig) -> ExperimentConfig:
-    """The point-to-point config on the family of placements around the segment."""
-    fam = placement_family(cfg.task.start, cfg.task.goal, xs=(-0.05, 0.0, 0.05), directions=4)
-    data = cfg.model_dump(mode="json", exclude_none=True)
-    data["human"]["placements"] = [{"name": p.name, "position": list(p.position)} for p in fam]
-    return ExperimentConfig.model_validate(data)
-
-
-def _run(label: str, p: Plan, workers: int, progress: Progress | None) -> pd.DataFrame:
-    done = 0
-
-    def tick(_summary: object) -> None:
-        nonlocal done
-        done += 1
-        if progress:
-            progress(label, done, len(p.runs))
-
-    return execute(p, workers=workers, on_done=tick).summary
-
-
-def _section3(out: Path, workers: int, progress: Progress | None):
-    cfg = load_config("point-to-point")
-    fam_cfg = family_config(cfg)
-    jobs = [
-        ("sweep theta_obs", plan(cfg, out / "sweep-theta_obs", sweep="theta_obs")),
-        ("sweep d_at", plan(cfg, out / "sweep-d_at", sweep="d_at")),
-        ("family theta_obs", plan(fam_cfg, out / "family" / "theta_obs", sweep="theta_obs")),
-        ("family d_at", plan(fam_cfg, out / "family" / "d_at", sweep="d_at")),
-    ]
-    s = {label: _run(label, p, workers, progress) for label, p in jobs}
-    theta = pd.concat([s["sweep theta_obs"], s["family theta_obs"]])
-    dat = pd.concat([s["sweep d_at"], s["family d_at"]])
-    type1 = PAPER_TYPE1 | {p.name for p in fam_cfg.human.placements}
-    paper = {p.name for p in cfg.human.placements}
-    return cfg, check_all(theta, dat, type1, paper)
+def _geometries(out: Path, workers: int, progress: Progress | None) -> str:
+    """The geometry suite into ``out/geometries``; its markdown table."""
+    p = plan(load_config("geometries"), out / "geometries")
+    table = write_geometry(p, run_plan("geometries", p, workers, progress))
+    draw_all(out / "geometries")
+    return geometry_markdown(table)
 
 
 def run_reproduce(
@@ -109,12 +79,14 @@ def run_reproduce(
     workers: int,
     progress: Progress | None = None,
     readme: Path | None = None,
+    ablation: bool = True,
 ) -> ReproduceResult:
     t0 = time.perf_counter()
-    cfg, claims = _section3(out, workers, progress)
+    cfg, claims = section3_claims(out, workers, progress)
     tasks = [name for name in TASKS if experiment_path(name).is_file()]
     summaries = {
-        name: _run(name, plan(load_config(name), out / name), workers, progress) for name in tasks
+        name: run_plan(name, plan(load_config(name), out / name), workers, progress)
+        for name in tasks
     }
     fault_md = eval_md = ""
     if "triangle" in tasks:
@@ -129,6 +101,10 @@ def run_reproduce(
         eval_md = comparison_markdown(comparison(df_eval))
     for d in ("sweep-theta_obs", "sweep-d_at", *tasks):
         draw_all(out / d)
+    geometry_md = _geometries(out, workers, progress)
+    ablation_md = ""
+    if ablation:
+        ablation_md = ablation_markdown(run_ablation(out / "ablation", workers, progress))
     t_claims = [
         c for name in tasks for c in task_claims(summaries[name], free_drive=name == "triangle")
     ]
@@ -151,6 +127,8 @@ def run_reproduce(
         eval_md=eval_md,
         eval_episodes=EVAL_EPISODES,
         fault_md=fault_md,
+        geometry_md=geometry_md,
+        ablation_md=ablation_md,
     )
     atomic_write_text(out / "README.md", results_readme(parts))
     update_block(readme or Path("README.md"), claims_block(parts))
