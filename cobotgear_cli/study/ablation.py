@@ -184,7 +184,7 @@ def _measure(v: Variant, tmp: Path, workers: int, progress: Progress | None):
     return claims, t_claims, geometry, s3
 
 
-def _changed(s3: pd.DataFrame, reference: pd.DataFrame) -> int:
+def changed_runs(s3: pd.DataFrame, reference: pd.DataFrame) -> int:
     a = s3[list(_COMPARED)].sort_index()
     b = reference[list(_COMPARED)].reindex(a.index)
     return int(((a - b).abs() > 1e-6).any(axis=1).sum())
@@ -218,7 +218,7 @@ def run_ablation(out: Path, workers: int, progress: Progress | None = None) -> p
                 "task_held": t_held,
                 "geometry_passed": int(geometry["passes"].sum()),
                 "geometry_total": len(geometry),
-                "changed_runs": _changed(s3, reference),
+                "changed_runs": changed_runs(s3, reference),
                 "section3_runs": len(s3),
                 "defect": r.defect if r else "",
             }

@@ -4,7 +4,7 @@ import pandas as pd
 
 from cobotgear_cli.config import load_config
 from cobotgear_cli.controller.params import ControllerParams
-from cobotgear_cli.study.ablation import READINGS, _changed, variants
+from cobotgear_cli.study.ablation import READINGS, changed_runs, variants
 
 
 def test_every_reading_names_a_real_key_whose_printed_value_differs_from_the_default():
@@ -39,5 +39,5 @@ def _frame(duration):
 
 def test_changed_counts_only_runs_that_differ():
     ref = _frame([3.0, 4.0])
-    assert _changed(_frame([3.0, 4.0]), ref) == 0
-    assert _changed(_frame([3.0, 4.1]), ref) == 1  # negative control: a change is seen
+    assert changed_runs(_frame([3.0, 4.0]), ref) == 0
+    assert changed_runs(_frame([3.0, 4.1]), ref) == 1  # negative control: a change is seen
