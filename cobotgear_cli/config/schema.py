@@ -11,6 +11,12 @@ import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from cobotgear_cli.config.faults import FaultsConfig
+from cobotgear_cli.config.human_body import (
+    BODY_POINTS,
+    MocapConfig,
+    WholeArmConfig,
+    trackable_points,
+)
 from cobotgear_cli.config.tracker import TrackerConfig
 from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.controller.registry import check_name
@@ -175,12 +181,19 @@ class RandomReaches(_Model):
 
 
 class HumanConfig(_Model):
-    """The human: a hand sphere and a forearm capsule, and how the hand moves."""
+    """The human: a hand sphere and a forearm capsule (``body = "whole_arm"`` adds the
+    upper arm, head and torso), how it moves, and which of its points are tracked."""
 
     radius_m: float = Field(0.04, gt=0.0, le=0.3)
     position: Vec3 | None = Field(None, description="a single placement, scenario 'custom'")
     placements: tuple[Placement, ...] = ()
-    motion: str = Field("static", pattern="^(static|reaches|random|replay|task)$")
+    motion: str = Field("static", pattern="^(static|reaches|random|replay|task|mocap)$")
+    body: str = Field("hand_forearm", pattern="^(" + "|".join(BODY_POINTS) + ")$")
+    tracked_points: tuple[str, ...] = Field(
+        ("hand",), description="points with a tracker each; the paper tracks the hand only"
+    )
+    whole_arm: WholeArmConfig = WholeArmConfig()
+    mocap: MocapConfig = MocapConfig()
     rest: Vec3 = Field((0.0, 1.25, 0.6), description="hand position between reaches, m")
     reaches: tuple[Reach, ...] = ()
     random: RandomReaches = RandomReaches()
@@ -210,7 +223,24 @@ class HumanConfig(_Model):
         names = [p.name for p in self.placements]
         if len(set(names)) != len(names):
             raise ValueError("human.placements names must be unique")
+        self._check_tracked()
         return self
+
+    def _check_tracked(self) -> None:
+        valid = trackable_points(self.body, self.forearm)
+        for p in self.tracked_points:
+            if p not in valid:
+                raise ValueError(
+                    f"human.tracked_points: {p!r} has no body on human.body = {self.body!r}"
+                    f"{'' if self.forearm else ' without the forearm'} "
+                    f"(valid: {', '.join(valid)})"
+                )
+        if len(set(self.tracked_points)) != len(self.tracked_points):
+            raise ValueError("human.tracked_points: a point is listed twice")
+        if "hand" not in self.tracked_points:
+            raise ValueError(
+                "human.tracked_points must include 'hand' (the controllers' TCP law reads it)"
+            )
 
     def scenarios(self) -> tuple[Placement, ...]:
         if self.position is not None:

@@ -10,7 +10,9 @@ Motion sources (``human.motion`` in the config):
   ``elbow_x,elbow_y,elbow_z``, base frame, m and s), linearly interpolated.
 
 The elbow (for the forearm capsule) is the hand plus a fixed offset in the base frame,
-unless the replay file gives it.
+unless the replay file gives it. ``pose_at`` gives every point of the whole-arm human
+(``sim/pose.py``): shoulder, head and torso follow the elbow by fixed offsets here; the
+recorded clips of ``sim/mocap.py`` have their own.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from typing import Protocol
 import numpy as np
 
 from cobotgear_cli.errors import InputFileError
+from cobotgear_cli.sim.pose import DEFAULT_OFFSETS, BodyOffsets, HumanPose
 
 Vec3 = tuple[float, float, float]
 
@@ -36,6 +39,8 @@ class HandMotion(Protocol):
     def position_at(self, t_s: float) -> np.ndarray: ...
 
     def elbow_at(self, t_s: float) -> np.ndarray: ...
+
+    def pose_at(self, t_s: float) -> HumanPose: ...
 
     @property
     def is_static(self) -> bool: ...
@@ -62,7 +67,17 @@ class Segment:
     p1: np.ndarray
 
 
-class _WithElbow:
+class _Posed:
+    """``pose_at`` from ``position_at`` and ``elbow_at`` with the body's fixed offsets."""
+
+    body_offsets: BodyOffsets = DEFAULT_OFFSETS
+
+    def pose_at(self, t_s: float) -> HumanPose:
+        hand = self.position_at(t_s)  # type: ignore[attr-defined]
+        return self.body_offsets.pose(hand, self.elbow_at(t_s))  # type: ignore[attr-defined]
+
+
+class _WithElbow(_Posed):
     elbow_offset: np.ndarray
 
     def elbow_at(self, t_s: float) -> np.ndarray:
@@ -74,9 +89,15 @@ class StaticHand(_WithElbow):
 
     is_static = True
 
-    def __init__(self, position_in_base: Vec3, elbow_offset: Vec3 = (0.0, 0.25, -0.1)):
+    def __init__(
+        self,
+        position_in_base: Vec3,
+        elbow_offset: Vec3 = (0.0, 0.25, -0.1),
+        body_offsets: BodyOffsets = DEFAULT_OFFSETS,
+    ):
         self._p = np.array(position_in_base, dtype=float)
         self.elbow_offset = np.array(elbow_offset, dtype=float)
+        self.body_offsets = body_offsets
 
     def position_at(self, t_s: float) -> np.ndarray:
         return self._p.copy()
@@ -87,11 +108,18 @@ class SegmentMotion(_WithElbow):
 
     is_static = False
 
-    def __init__(self, rest: Vec3, segments: list[Segment], elbow_offset: Vec3):
+    def __init__(
+        self,
+        rest: Vec3,
+        segments: list[Segment],
+        elbow_offset: Vec3,
+        body_offsets: BodyOffsets = DEFAULT_OFFSETS,
+    ):
         self.rest = np.array(rest, dtype=float)
         self.segments = sorted(segments, key=lambda s: s.t0_s)
         self._starts = [s.t0_s for s in self.segments]
         self.elbow_offset = np.array(elbow_offset, dtype=float)
+        self.body_offsets = body_offsets
 
     def position_at(self, t_s: float) -> np.ndarray:
         i = bisect.bisect_right(self._starts, t_s) - 1
@@ -157,16 +185,23 @@ def random_reaches(
     return out
 
 
-class ReplayMotion:
+class ReplayMotion(_Posed):
     """A recorded trajectory, linearly interpolated (held before the first and after the
     last sample)."""
 
     is_static = False
 
-    def __init__(self, t_s: np.ndarray, hand: np.ndarray, elbow: np.ndarray):
+    def __init__(
+        self,
+        t_s: np.ndarray,
+        hand: np.ndarray,
+        elbow: np.ndarray,
+        body_offsets: BodyOffsets = DEFAULT_OFFSETS,
+    ):
         self.t = t_s
         self.hand = hand
         self.elbow = elbow
+        self.body_offsets = body_offsets
 
     def _interp(self, arr: np.ndarray, t_s: float) -> np.ndarray:
         return np.array([np.interp(t_s, self.t, arr[:, k]) for k in range(3)])
@@ -182,7 +217,11 @@ REPLAY_REQUIRED = ("t", "x", "y", "z")
 REPLAY_ELBOW = ("elbow_x", "elbow_y", "elbow_z")
 
 
-def load_replay(path: Path, elbow_offset: Vec3 = (0.0, 0.25, -0.1)) -> ReplayMotion:
+def load_replay(
+    path: Path,
+    elbow_offset: Vec3 = (0.0, 0.25, -0.1),
+    body_offsets: BodyOffsets = DEFAULT_OFFSETS,
+) -> ReplayMotion:
     """Parse a replay CSV; InputFileError names the file and the line of any problem."""
     if not path.is_file():
         raise InputFileError(f"{path}: replay file not found")
@@ -223,4 +262,4 @@ def load_replay(path: Path, elbow_offset: Vec3 = (0.0, 0.25, -0.1)) -> ReplayMot
     a = np.array(rows)
     hand = a[:, 1:4]
     elbow = a[:, 4:7] if has_elbow else hand + np.array(elbow_offset)
-    return ReplayMotion(a[:, 0], hand, elbow)
+    return ReplayMotion(a[:, 0], hand, elbow, body_offsets)
