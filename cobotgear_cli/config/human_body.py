@@ -73,7 +73,9 @@ def motions_dir() -> Path:
 @lru_cache(maxsize=1)
 def clip_names() -> tuple[str, ...]:
     """Short names of the DeepMimic humanoid clips in the wheel (``punch``, ``walk``, ...)."""
-    return tuple(sorted(p.stem.removeprefix("humanoid3d_") for p in motions_dir().glob("humanoid3d_*.txt")))
+    return tuple(
+        sorted(p.stem.removeprefix("humanoid3d_") for p in motions_dir().glob("humanoid3d_*.txt"))
+    )
 
 
 class MocapPlacement(_P):

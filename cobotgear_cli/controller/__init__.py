@@ -11,7 +11,13 @@ from cobotgear_cli.controller.hand_gate import HandGate
 from cobotgear_cli.controller.modes import Mode, ModeSelector
 from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.params import ControllerParams
-from cobotgear_cli.controller.state import ControlState, HandEstimate, JointLimits, RobotState
+from cobotgear_cli.controller.state import (
+    ControlState,
+    HandEstimate,
+    JointLimits,
+    RobotState,
+    TrackedPoint,
+)
 
 __all__ = [
     "CobotGearController",
@@ -25,4 +31,5 @@ __all__ = [
     "ModeSelector",
     "RobotState",
     "SafeController",
+    "TrackedPoint",
 ]

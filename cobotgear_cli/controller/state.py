@@ -25,6 +25,15 @@ class HandEstimate:
     valid: bool = True
 
 
+@dataclass(frozen=True, slots=True)
+class TrackedPoint:
+    """One tracked point of the human (``human.tracked_points``: "hand", "elbow",
+    "shoulder", "head") and what its own tracker reported."""
+
+    name: str
+    estimate: HandEstimate
+
+
 class TcpKinematics(Protocol):
     """What a robot model computes for one configuration (``robot/model.py``'s Kinematics)."""
 
@@ -74,7 +83,11 @@ class RobotState:
 
 @dataclass(frozen=True, slots=True)
 class ControlState:
-    """Everything a controller tick may read: time, robot, hand estimate and goal."""
+    """Everything a controller tick may read: time, robot, hand estimate and goal.
+
+    ``tracked`` holds every tracked point's estimate in ``human.tracked_points`` order (the
+    hand's is ``hand`` itself); empty where no run loop fills it (the calibration
+    surrogate, tests). The paper's controllers read ``hand`` only."""
 
     t_s: float
     robot: RobotState
@@ -82,6 +95,14 @@ class ControlState:
     goal_in_base: np.ndarray
     goal_rot_in_base: np.ndarray
     goal_velocity_in_base: np.ndarray
+    tracked: tuple[TrackedPoint, ...] = ()
+
+    def tracked_point(self, name: str) -> HandEstimate | None:
+        """The estimate of tracked point ``name``, or None when it is not tracked."""
+        for p in self.tracked:
+            if p.name == name:
+                return p.estimate
+        return None
 
 
 @dataclass(frozen=True, slots=True)

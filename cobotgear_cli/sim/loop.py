@@ -28,10 +28,12 @@ from cobotgear_cli.sim.outcome import (
     SimOptions,
     TaskProgress,
 )
+from cobotgear_cli.sim.points import TrackedPoints
 from cobotgear_cli.sim.push import human_push
 from cobotgear_cli.sim.scene import Scene
 from cobotgear_cli.sim.setup import (
     FAR_AWAY_IN_BASE,
+    contact_margin_m,
     human_motion,
     place_human,
     robot_model,
@@ -68,6 +70,9 @@ class _Episode:
         self.hand = hand
         self.tracker = opts.tracker if opts.tracker is not None else run_tracker(cfg)
         self.tracker.reset(spec.seed)
+        self.points = TrackedPoints(
+            cfg.human.tracked_points, hand, lambda: run_tracker(cfg), spec.seed
+        )
         self.push = opts.push if opts.push is not None else human_push(cfg.human)
         q0, self.rot_goal = start_configuration(self.model, cfg)
         self.controller = make_controller(cfg.controller, self.model.limits)
@@ -80,7 +85,7 @@ class _Episode:
         self.push_impulse_ns = 0.0
         self._reset_world(q0)
         self._init_task(opts.human_present)
-        self.trace = TraceRecorder()
+        self.trace = TraceRecorder(self.points.columns)
         self.tick_modes: list[str] = []
         self.tick_commands: list[tuple[float, ...]] = []
         self.contact_steps = self.contact_events = self.env_events = self.guiding_events = 0
@@ -94,13 +99,11 @@ class _Episode:
         self._init_media(opts)
 
     def _reset_world(self, q0: np.ndarray) -> None:
-        h, hand = self.cfg.human, self.hand
-        self.forearm = place_human(self.world, q0, hand, h)
+        hand = self.hand
+        self.forearm = place_human(self.world, q0, hand, self.cfg.human)
+        self.extras = self.world.extras
         self.moving = not hand.is_static
-        # contacts are possible before the next clearance sample only if the hand is this close
-        self.margin = self.sim.contact_check_margin_m + (
-            h.max_speed_mps * self.sim.trace_period_s if self.moving else 0.0
-        )
+        self.margin = contact_margin_m(self.cfg, hand)
 
     def _init_task(self, human_present: bool) -> None:
         cfg = self.cfg
@@ -181,6 +184,8 @@ class _Episode:
         self.world.move_hand(self.true_hand)
         if self.forearm is not None:
             self.world.move_forearm(self.hand.elbow_at(t), self.true_hand)
+        if self.extras is not None:
+            self.extras.place(self.hand.pose_at(t))
         for carry in self.carries:
             if carry.t0_s <= t <= carry.t1_s:
                 self.scene.place(carry.name, self.true_hand - self.grip)
@@ -194,7 +199,8 @@ class _Episode:
         self.meas = est.position_in_base
         robot = RobotState.from_kinematics(self.q, self.dq, self.kin)
         self._advance_goal(t, robot.tcp_velocity_in_base)
-        state = ControlState(t, robot, est, self.goal, self.rot_goal, self.goal_vel)
+        tracked = self.points.measure(t, est)
+        state = ControlState(t, robot, est, self.goal, self.rot_goal, self.goal_vel, tracked)
         out = self.controller.step(state)
         self.mode, self.v_cmd, self.weight = out.mode, out.v_cmd_in_base, out.blend_weight
         self.tick_modes.append(out.mode.value)
@@ -258,6 +264,7 @@ class _Episode:
             contact,
             self.v_cmd,
             self.weight,
+            self.points.trace_values(t),
         )
 
     def _free_drive_step(self, t: float, dt: float) -> None:

@@ -109,9 +109,10 @@ def clip_table(name: str, arm: str = "right") -> ClipTable:
     finally:
         pb.disconnect(c)
     root0 = _Y_UP_TO_Z_UP @ frames[0, 1:4]
-    fwd = _Y_UP_TO_Z_UP @ np.array(
-        pb.getMatrixFromQuaternion(_xyzw(list(frames[0, 4:8])))
-    ).reshape(3, 3)[:, 0]
+    fwd = (
+        _Y_UP_TO_Z_UP
+        @ np.array(pb.getMatrixFromQuaternion(_xyzw(list(frames[0, 4:8])))).reshape(3, 3)[:, 0]
+    )
     shift = _Y_UP_TO_Z_UP @ (frames[-1, 1:4] - frames[0, 1:4])
     return ClipTable(
         name,
@@ -205,7 +206,9 @@ class MocapMotion:
         lengths = np.linalg.norm(tab.points[:, 1] - tab.points[:, 0], axis=1)
         self.forearm_length_m = float(np.median(lengths))
         self.peak_speed_mps = cfg.speed_scale * max(
-            float(np.max(np.linalg.norm(np.diff(tab.points[:, i], axis=0), axis=1) / np.diff(tab.t)))
+            float(
+                np.max(np.linalg.norm(np.diff(tab.points[:, i], axis=0), axis=1) / np.diff(tab.t))
+            )
             for i in range(len(POSE_POINTS))
         )
 

@@ -12,6 +12,7 @@ import numpy as np
 from cobotgear_cli.config import ExperimentConfig, HumanConfig, Placement
 from cobotgear_cli.errors import ConfigError, UnreachableError
 from cobotgear_cli.robot.model import UR10Model
+from cobotgear_cli.sim.body import extra_bodies_for
 from cobotgear_cli.sim.faults import FaultyTracker
 from cobotgear_cli.sim.human import (
     HandMotion,
@@ -21,6 +22,8 @@ from cobotgear_cli.sim.human import (
     random_reaches,
     reach_segments,
 )
+from cobotgear_cli.sim.mocap import MocapMotion
+from cobotgear_cli.sim.pose import BodyOffsets
 from cobotgear_cli.sim.tracker import Tracker, make_tracker
 from cobotgear_cli.sim.world import World, WorldSpec
 from cobotgear_cli.tasks.goals import GOALS_KEY, task_plan
@@ -82,15 +85,24 @@ def start_configuration(
     return q0, rot
 
 
+def body_offsets(h: HumanConfig) -> BodyOffsets:
+    """Shoulder, head and torso relative to the elbow, from ``[human.whole_arm]``."""
+    wa = h.whole_arm
+    return BodyOffsets.of(wa.shoulder_offset, wa.head_offset, wa.chest_offset, wa.torso_length_m)
+
+
 def human_motion(cfg: ExperimentConfig, scenario: Placement, seed: int) -> HandMotion:
     """The configured motion source (static placements use the scenario's position)."""
     h = cfg.human
+    offsets = body_offsets(h)
     if h.motion == "task":
-        return human_plan(cfg)[0]
+        return human_plan(cfg, offsets)[0]
     if h.motion == "static":
-        return StaticHand(scenario.position, h.elbow_offset)
+        return StaticHand(scenario.position, h.elbow_offset, offsets)
     if h.motion == "replay":
-        return load_replay(Path(h.replay_csv or ""), h.elbow_offset)
+        return load_replay(Path(h.replay_csv or ""), h.elbow_offset, offsets)
+    if h.motion == "mocap":
+        return MocapMotion(h.mocap, -cfg.robot.pedestal_height_m)
     if h.motion == "reaches":
         reaches = [(r.start_s, r.target, r.duration_s, r.dwell_s) for r in h.reaches]
     else:
@@ -107,7 +119,7 @@ def human_motion(cfg: ExperimentConfig, scenario: Placement, seed: int) -> HandM
             h.max_speed_mps,
         )
     try:
-        motion = SegmentMotion(h.rest, reach_segments(h.rest, reaches), h.elbow_offset)
+        motion = SegmentMotion(h.rest, reach_segments(h.rest, reaches), h.elbow_offset, offsets)
     except ValueError as exc:
         raise ConfigError(f"human.reaches: {exc}") from None
     peak = motion.peak_speed()
@@ -117,6 +129,17 @@ def human_motion(cfg: ExperimentConfig, scenario: Placement, seed: int) -> HandM
             f"= {h.max_speed_mps} (minimum-jerk peak is 1.875 D/T)"
         )
     return motion
+
+
+def contact_margin_m(cfg: ExperimentConfig, hand: HandMotion) -> float:
+    """How close (m) the last clearance sample must be for contacts to be queried every
+    physics step: ``sim.contact_check_margin_m`` plus the distance the human covers in a
+    trace period at its peak speed (``human.max_speed_mps``, or a recorded clip's own
+    peak when faster)."""
+    if hand.is_static:
+        return cfg.sim.contact_check_margin_m
+    speed = max(cfg.human.max_speed_mps, getattr(hand, "peak_speed_mps", 0.0))
+    return cfg.sim.contact_check_margin_m + speed * cfg.sim.trace_period_s
 
 
 def run_tracker(cfg: ExperimentConfig) -> Tracker:
@@ -129,9 +152,11 @@ def place_human(w: World, q0: np.ndarray, hand: HandMotion, h: HumanConfig) -> F
     """Reset ``w`` with the robot at rest at ``q0`` and the human at its pose at t = 0;
     returns the forearm capsule (elbow, radius m, length m) placed, or None."""
     forearm = None
-    if h.forearm:
-        forearm = (hand.elbow_at(0.0), h.forearm_radius_m, float(np.linalg.norm(h.elbow_offset)))
+    if h.forearm or h.body == "whole_arm":
+        length = getattr(hand, "forearm_length_m", None) or float(np.linalg.norm(h.elbow_offset))
+        forearm = (hand.elbow_at(0.0), h.forearm_radius_m, length)
     w.reset(q0, hand.position_at(0.0), h.radius_m, forearm)
+    extra_bodies_for(w, h, hand.pose_at(0.0))
     return forearm
 
 

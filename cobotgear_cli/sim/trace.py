@@ -3,7 +3,9 @@
 Units: ``t`` s; ``q*`` rad; ``dq*`` rad/s; positions (``tcp_*``, ``goal_*``, ``hand_*``,
 ``hand_meas_*``) m in UR's base frame; ``d_ro`` (TCP to hand centre) and ``clearance``
 (robot to human bodies, PyBullet closest points) m; ``contact`` 0/1; ``v_cmd_*`` m/s;
-``blend_weight`` 0-1; ``tcp_speed`` m/s.
+``blend_weight`` 0-1; ``tcp_speed`` m/s. Then, for every tracked point P but the hand
+(``human.tracked_points``, ``sim/points.py``), ``P_x,P_y,P_z`` (truth) and
+``P_meas_x,P_meas_y,P_meas_z`` (its tracker at the last control tick), m, base frame.
 """
 
 from __future__ import annotations
@@ -25,10 +27,11 @@ TRACE_COLUMNS = (
 class TraceRecorder:
     """Collects trace rows in memory; ``frame()`` returns them as a DataFrame."""
 
-    __slots__ = ("_rows",)
+    __slots__ = ("_extra", "_rows")
 
-    def __init__(self) -> None:
+    def __init__(self, extra_columns: tuple[str, ...] = ()) -> None:
         self._rows: list[list[object]] = []
+        self._extra = extra_columns
 
     def record(
         self,
@@ -45,6 +48,7 @@ class TraceRecorder:
         contact: bool,
         v_cmd: np.ndarray,
         blend_weight: float,
+        extra: list[float] | None = None,
     ) -> None:
         self._rows.append(
             [
@@ -62,8 +66,9 @@ class TraceRecorder:
                 *v_cmd,
                 blend_weight,
                 float(np.linalg.norm(tcp_velocity)),
+                *(extra or ()),
             ]
         )
 
     def frame(self) -> pd.DataFrame:
-        return pd.DataFrame(self._rows, columns=TRACE_COLUMNS)
+        return pd.DataFrame(self._rows, columns=TRACE_COLUMNS + list(self._extra))

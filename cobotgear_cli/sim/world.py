@@ -9,17 +9,27 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
 from cobotgear_cli.robot.model import JOINT_NAMES
 from cobotgear_cli.robot.urdf import TOOL_LINK, share_dir, ur10_urdf, ur10_with_tool_urdf
 from cobotgear_cli.sim.bullet import pb
+from cobotgear_cli.sim.pose import HumanPose
 
 #: Clearances beyond this are reported as this value (m).
 CLEARANCE_CAP_M = 0.25
 
 _RZ_PI = np.array([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
+
+
+class HumanExtras(Protocol):
+    """The whole-arm bodies' owner (``sim/body.py``)."""
+
+    def place(self, pose: HumanPose) -> None: ...
+
+    def remove(self) -> None: ...
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,6 +93,8 @@ class World:
         self.forearm: int | None = None
         self._forearm_key: tuple[float, float] | None = None
         self._forearm_at: tuple[float, ...] | None = None
+        self.extra_human: dict[str, int] = {}  # whole-arm bodies by region (sim/body.py)
+        self.extras: HumanExtras | None = None  # their owner (sim/body.py)
         self.scene_bodies: list[int] = [self.floor, self.pedestal]
         self.hand_radius_m = float("nan")
         self.free_drive = False
@@ -90,11 +102,27 @@ class World:
         self._motor = np.zeros(6)  # the velocity target the motors have now (rad/s)
         self._target = np.zeros(6)  # where speedj takes it (rad/s)
         self._accel = math.inf  # speedj acceleration of the leading joint (rad/s^2)
+        self._human_bodies: tuple[int, ...] = ()  # the extra_human ids
         self._ramping = False  # the motors have not reached the target yet
 
     def close(self) -> None:
         if pb.isConnected(self.client):
             pb.disconnect(self.client)
+
+    @property
+    def human_regions(self) -> dict[int, str]:
+        """Body id -> body region ("hand", "forearm", "upper_arm", "head", "torso") of
+        every human body in the world now."""
+        out = {} if self.hand is None else {self.hand: "hand"}
+        if self.forearm is not None:
+            out[self.forearm] = "forearm"
+        out.update({body: region for region, body in self.extra_human.items()})
+        return out
+
+    def set_extra_human_bodies(self, bodies: dict[str, int]) -> None:
+        """The whole-arm bodies (region -> body id) that contacts and clearance include."""
+        self.extra_human = dict(bodies)
+        self._human_bodies = tuple(self.extra_human.values())
 
     # -- frames ------------------------------------------------------------------------
     def base_to_world(self, p_in_base: np.ndarray) -> np.ndarray:
@@ -242,13 +270,17 @@ class World:
 
     # -- contact queries -----------------------------------------------------------------
     def hand_in_contact(self) -> bool:
-        """True when any robot body (links and tool) touches the hand sphere or the forearm
-        capsule."""
+        """True when any robot body (links and tool) touches a human body: the hand sphere,
+        the forearm capsule, or the whole-arm bodies."""
         c = self.client
         if pb.getContactPoints(self.robot, self.hand, physicsClientId=c):
             return True
-        return self.forearm is not None and bool(
-            pb.getContactPoints(self.robot, self.forearm, physicsClientId=c)
+        if self.forearm is not None and pb.getContactPoints(
+            self.robot, self.forearm, physicsClientId=c
+        ):
+            return True
+        return any(
+            pb.getContactPoints(self.robot, b, physicsClientId=c) for b in self._human_bodies
         )
 
     def scene_in_contact(self, ignore: set[int] | None = None) -> bool:
@@ -264,7 +296,7 @@ class World:
 
     def clearance_m(self, max_distance_m: float = CLEARANCE_CAP_M) -> float:
         """Closest robot surface (links and tool) to a human surface (hand sphere, forearm
-        capsule), m, negative in penetration.
+        capsule, whole-arm bodies), m, negative in penetration.
 
         Queried up to ``max_distance_m`` (PyBullet skips farther links in its broadphase,
         which keeps the query cheap); beyond it the cap itself is returned.
@@ -272,9 +304,10 @@ class World:
         c = self.client
         pts = pb.getClosestPoints(self.robot, self.hand, max_distance_m, physicsClientId=c)
         best = min((pt[8] for pt in pts), default=max_distance_m)
-        if self.forearm is not None:
-            pts = pb.getClosestPoints(self.robot, self.forearm, max_distance_m, physicsClientId=c)
-            best = min(best, min((pt[8] for pt in pts), default=max_distance_m))
+        for body in (self.forearm, *self._human_bodies):
+            if body is not None:
+                pts = pb.getClosestPoints(self.robot, body, max_distance_m, physicsClientId=c)
+                best = min(best, min((pt[8] for pt in pts), default=max_distance_m))
         return best
 
     def tcp_from_bullet(self) -> np.ndarray:

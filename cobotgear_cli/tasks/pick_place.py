@@ -13,6 +13,7 @@ import numpy as np
 
 from cobotgear_cli.config import ExperimentConfig, SceneObject
 from cobotgear_cli.sim.human import Segment, SegmentMotion
+from cobotgear_cli.sim.pose import DEFAULT_OFFSETS, BodyOffsets
 from cobotgear_cli.tasks.plan import Action, Attach, Carry, Release, TaskPlan
 
 
@@ -44,7 +45,9 @@ def robot_plan(cfg: ExperimentConfig) -> TaskPlan:
     return TaskPlan(tuple(goals), tuple(actions))
 
 
-def human_plan(cfg: ExperimentConfig) -> tuple[SegmentMotion, tuple[Carry, ...]]:
+def human_plan(
+    cfg: ExperimentConfig, body_offsets: BodyOffsets = DEFAULT_OFFSETS
+) -> tuple[SegmentMotion, tuple[Carry, ...]]:
     sc, hu = cfg.scene, cfg.human
     h = sc.object_half_size_m
     grip = np.array([0.0, 0.0, hu.radius_m + h])  # the hand centre sits above the object
@@ -66,4 +69,4 @@ def human_plan(cfg: ExperimentConfig) -> tuple[SegmentMotion, tuple[Carry, ...]]
         t += sc.human_reach_s + sc.human_grasp_s
         pos = slot + grip
     segs.append(Segment(t, sc.human_reach_s, pos, np.array(hu.rest)))
-    return SegmentMotion(hu.rest, segs, hu.elbow_offset), tuple(carries)
+    return SegmentMotion(hu.rest, segs, hu.elbow_offset, body_offsets), tuple(carries)
