@@ -32,33 +32,41 @@ def capsule_pose(world: World, a_in_base: np.ndarray, b_in_base: np.ndarray) -> 
     return ((a + b) / 2.0).tolist(), (quat / np.linalg.norm(quat)).tolist()
 
 
+#: collision shapes by (client, region, radius, length): made once, shared by the bodies
+_SHAPES: dict[tuple[int, str, float, float], int] = {}
+
+
+def _shape(c: int, region: str, radius_m: float, length_m: float) -> int:
+    key = (c, region, round(radius_m, 9), round(length_m, 9))
+    if key not in _SHAPES:
+        if length_m > 0.0:
+            _SHAPES[key] = pb.createCollisionShape(
+                pb.GEOM_CAPSULE, radius=radius_m, height=length_m, physicsClientId=c
+            )
+        else:
+            _SHAPES[key] = pb.createCollisionShape(
+                pb.GEOM_SPHERE, radius=radius_m, physicsClientId=c
+            )
+    return _SHAPES[key]
+
+
 class ExtraBodies:
-    """Upper arm, head and torso of the whole-arm human in one world (built once per
-    size; ``place`` moves them)."""
+    """Upper arm, head and torso of the whole-arm human in one world, from the pose at
+    t = 0 (the capsules' lengths); ``place`` moves them. ``World.reset`` removes them."""
 
     def __init__(self, world: World, h: HumanConfig, pose: HumanPose):
         self.world = world
         wa = h.whole_arm
         c = world.client
-        upper_len = float(np.linalg.norm(pose.shoulder - pose.elbow))
-        torso_len = float(np.linalg.norm(pose.chest - pose.pelvis))
-        shapes = {
-            "upper_arm": pb.createCollisionShape(
-                pb.GEOM_CAPSULE, radius=wa.upper_arm_radius_m, height=upper_len, physicsClientId=c
-            ),
-            "head": pb.createCollisionShape(
-                pb.GEOM_SPHERE, radius=wa.head_radius_m, physicsClientId=c
-            ),
-            "torso": pb.createCollisionShape(
-                pb.GEOM_CAPSULE, radius=wa.torso_radius_m, height=torso_len, physicsClientId=c
-            ),
+        sizes = {
+            "upper_arm": (wa.upper_arm_radius_m, float(np.linalg.norm(pose.shoulder - pose.elbow))),
+            "head": (wa.head_radius_m, 0.0),
+            "torso": (wa.torso_radius_m, float(np.linalg.norm(pose.chest - pose.pelvis))),
         }
         self.bodies = {
-            region: pb.createMultiBody(0.0, shape, physicsClientId=c)
-            for region, shape in shapes.items()
+            region: pb.createMultiBody(0.0, _shape(c, region, r, n), physicsClientId=c)
+            for region, (r, n) in sizes.items()
         }
-        self.key = (round(upper_len, 9), round(torso_len, 9), wa)
-        self._at: float | None = None
         world.set_extra_human_bodies(self.bodies)
         self.place(pose)
 
@@ -80,25 +88,15 @@ class ExtraBodies:
     def remove(self) -> None:
         for body in self.bodies.values():
             pb.removeBody(body, physicsClientId=self.world.client)
+        self.bodies = {}
         self.world.set_extra_human_bodies({})
 
 
 def extra_bodies_for(world: World, h: HumanConfig, pose: HumanPose) -> ExtraBodies | None:
-    """The whole-arm extras for ``h`` in ``world`` placed at ``pose`` (reused when the sizes
-    are the same as the ones there), or None (and none left behind) for ``hand_forearm``."""
-    old = world.extras if isinstance(world.extras, ExtraBodies) else None
+    """The whole-arm extras for ``h`` in ``world`` (after ``World.reset``, which removed
+    any earlier ones) placed at ``pose``, or None for ``hand_forearm``."""
     if h.body != "whole_arm":
-        if old is not None:
-            old.remove()
-            world.extras = None
         return None
-    upper_len = float(np.linalg.norm(pose.shoulder - pose.elbow))
-    torso_len = float(np.linalg.norm(pose.chest - pose.pelvis))
-    if old is not None and old.key == (round(upper_len, 9), round(torso_len, 9), h.whole_arm):
-        old.place(pose)
-        return old
-    if old is not None:
-        old.remove()
     extras = ExtraBodies(world, h, pose)
     world.extras = extras
     return extras

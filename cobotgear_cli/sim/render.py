@@ -1,6 +1,6 @@
 """Headless pictures of the world with PyBullet's TinyRenderer (no GPU, no display).
 
-The hand and forearm are drawn skin-coloured, the d_AT zone as a ring of orange beads
+The human's bodies (hand, forearm, and the whole-arm ones) are drawn skin-coloured, the d_AT zone as a ring of orange beads
 around the hand (TinyRenderer has no transparency), the task's waypoints as black dots.
 """
 
@@ -33,7 +33,7 @@ class Renderer:
     ):
         self.world, self.width, self.height, self.d_at_m = world, width, height, d_at_m
         c = world.client
-        for body in (world.hand, world.forearm):
+        for body in (world.hand, world.forearm, *world.extra_human.values()):
             if body is not None:
                 pb.changeVisualShape(body, -1, rgbaColor=SKIN, physicsClientId=c)
         bead = pb.createVisualShape(pb.GEOM_SPHERE, radius=0.008, rgbaColor=ZONE, physicsClientId=c)

@@ -141,9 +141,13 @@ class World:
     ) -> None:
         """Put the robot at rest at ``q0`` in velocity mode and the human in place.
 
-        ``forearm`` is (elbow in base, capsule radius m, capsule length m), or None.
+        ``forearm`` is (elbow in base, capsule radius m, capsule length m), or None. The
+        whole-arm bodies of an earlier run are removed (``sim/body.py`` adds them anew).
         """
         c = self.client
+        if self.extras is not None:  # the whole-arm bodies of the last run
+            self.extras.remove()
+            self.extras = None
         for j, qj in zip(self.joints, q0, strict=True):
             pb.resetJointState(self.robot, j, float(qj), 0.0, physicsClientId=c)
         if self.hand is None or not math.isclose(self.hand_radius_m, hand_radius_m):
