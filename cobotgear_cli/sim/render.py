@@ -1,7 +1,8 @@
 """Headless pictures of the world with PyBullet's TinyRenderer (no GPU, no display).
 
-The human's bodies (hand, forearm, and the whole-arm ones) are drawn skin-coloured, the d_AT zone as a ring of orange beads
-around the hand (TinyRenderer has no transparency), the task's waypoints as black dots.
+The human's bodies (hand, forearm, and the whole-arm ones) are drawn skin-coloured, the
+d_AT zone as a ring of orange beads around the hand (TinyRenderer has no transparency),
+the task's waypoints as black dots.
 """
 
 from __future__ import annotations
