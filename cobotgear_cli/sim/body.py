@@ -26,9 +26,8 @@ def capsule_pose(world: World, a_in_base: np.ndarray, b_in_base: np.ndarray) -> 
     axis = b - a
     n = float(np.linalg.norm(axis))
     z = axis / n if n > 1e-9 else np.array([0.0, 0.0, 1.0])
-    cross = np.cross([0.0, 0.0, 1.0], z)
-    w = 1.0 + float(z[2])
-    quat = np.array([0.0, 1.0, 0.0, 0.0] if w < 1e-9 else [*cross, w])
+    w = 1.0 + float(z[2])  # the half-way quaternion from +z: (z_hat x axis, 1 + cos)
+    quat = np.array([0.0, 1.0, 0.0, 0.0] if w < 1e-9 else [-z[1], z[0], 0.0, w])
     return ((a + b) / 2.0).tolist(), (quat / np.linalg.norm(quat)).tolist()
 
 
@@ -67,10 +66,17 @@ class ExtraBodies:
             region: pb.createMultiBody(0.0, _shape(c, region, r, n), physicsClientId=c)
             for region, (r, n) in sizes.items()
         }
+        self._at: bytes | None = None
         world.set_extra_human_bodies(self.bodies)
         self.place(pose)
 
     def place(self, pose: HumanPose) -> None:
+        """Move the bodies to ``pose``; a no-op when it has not changed (keeps PyBullet's
+        contact caches, as ``World.move_hand`` does)."""
+        key = b"".join(p.tobytes() for p in (pose.shoulder, pose.elbow, pose.head, pose.pelvis))
+        if key == self._at:
+            return
+        self._at = key
         c = self.world.client
         for region, (a, b) in (
             ("upper_arm", (pose.shoulder, pose.elbow)),

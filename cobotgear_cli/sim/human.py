@@ -83,6 +83,10 @@ class _WithElbow(_Posed):
     def elbow_at(self, t_s: float) -> np.ndarray:
         return self.position_at(t_s) + self.elbow_offset  # type: ignore[attr-defined]
 
+    def pose_at(self, t_s: float) -> HumanPose:
+        hand = self.position_at(t_s)  # type: ignore[attr-defined]
+        return self.body_offsets.pose(hand, hand + self.elbow_offset)
+
 
 class StaticHand(_WithElbow):
     """A hand that stays at one position."""

@@ -180,12 +180,14 @@ class _Episode:
         return self._finish(t, stats)
 
     def _move_human(self, t: float) -> None:
-        self.true_hand = self.hand.position_at(t)
+        pose = self.hand.pose_at(t) if self.extras is not None else None
+        self.true_hand = self.hand.position_at(t) if pose is None else pose.hand
         self.world.move_hand(self.true_hand)
         if self.forearm is not None:
-            self.world.move_forearm(self.hand.elbow_at(t), self.true_hand)
-        if self.extras is not None:
-            self.extras.place(self.hand.pose_at(t))
+            elbow = self.hand.elbow_at(t) if pose is None else pose.elbow
+            self.world.move_forearm(elbow, self.true_hand)
+        if pose is not None:
+            self.extras.place(pose)
         for carry in self.carries:
             if carry.t0_s <= t <= carry.t1_s:
                 self.scene.place(carry.name, self.true_hand - self.grip)
