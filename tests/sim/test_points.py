@@ -144,3 +144,21 @@ def test_a_mocap_run_end_to_end():
     v = np.linalg.norm(np.diff(hand, axis=0), axis=1) / np.diff(tr["t"].to_numpy())
     assert 0.5 < v.max() < 3.0
     assert (tr["clearance"] > 0).all() and out.contacts.events == 0
+
+
+def test_untracked_whole_arm_bodies_count_in_contacts():
+    # a person walking through the triangle's plane, only the hand tracked, no avoidance:
+    # the head meets the robot; the paper's hand and forearm alone never come near it
+    sets = [
+        "controller.kind=none",
+        "human.motion=mocap",
+        "human.mocap.clip=walk",
+        "human.mocap.placement.position=[-1.5,0.85]",
+        "human.mocap.placement.facing_deg=0",
+        "tracker.model=ideal",
+        "task.timeout_s=4.0",
+    ]
+    whole = _run([*sets, "human.body=whole_arm"])
+    assert whole.contacts.events >= 1 and whole.trace["clearance"].min() < 0.0
+    paper = _run([*sets, "human.body=hand_forearm"])
+    assert paper.contacts.events == 0 and paper.trace["clearance"].min() > 0.1
