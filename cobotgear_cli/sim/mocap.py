@@ -4,10 +4,10 @@ humanoid's forward kinematics.
 A clip (``pybullet_data/data/motions/humanoid3d_<name>.txt``) is JSON: ``"Loop"`` ("wrap"
 for cyclic clips, "none") and ``"Frames"``, each frame = [duration s, root position (3),
 root quaternion (w, x, y, z), then chest, neck, right hip (quaternions), right knee
-(angle), right ankle, right shoulder (quaternions), right elbow (angle), left hip,
-(quaternion) left knee (angle), left ankle, left shoulder (quaternions), left elbow
-(angle)] = 44 numbers, the layout of pybullet's own
-``pybullet_envs/deep_mimic/env/humanoid_pose_interpolator.py``. Its y axis is up.
+(angle), right ankle, right shoulder (quaternions), right elbow (angle), left hip
+(quaternion), left knee (angle), left ankle, left shoulder (quaternions), left elbow
+(angle)] = 44 numbers, as the DeepMimic README documents it and pybullet's own
+``pybullet_envs/deep_mimic/env/humanoid_pose_interpolator.py`` reads it. Its y axis is up.
 
 The frames are put on ``pybullet_data/humanoid/humanoid.urdf`` at ``globalScaling`` 0.25
 (as pybullet's ``humanoid_stable_pd.py`` loads it) in a private DIRECT client, with the
