@@ -117,3 +117,11 @@ def test_a_malformed_clip_file_is_an_input_error(tmp_path, monkeypatch):
     monkeypatch.setattr(mocap, "motions_dir", lambda: tmp_path)
     with pytest.raises(InputFileError, match="44 numbers"):
         read_frames("bad")
+
+
+def test_the_left_arm_is_on_the_other_side():
+    place = {"position": (0.0, 1.6), "facing_deg": -90.0}
+    right = MocapMotion(MocapConfig(clip="walk", placement=place), FLOOR_Z).pose_at(0.0)
+    left = MocapMotion(MocapConfig(clip="walk", arm="left", placement=place), FLOOR_Z).pose_at(0.0)
+    assert right.shoulder[0] < -0.1 and left.shoulder[0] > 0.1  # facing -y: right is -x
+    assert np.allclose(right.head, left.head)  # the same body
