@@ -18,7 +18,8 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True, slots=True)
 class RunSummary:
-    """One row of ``summary.csv`` (distances m, times s, angles deg)."""
+    """One row of ``summary.csv`` (distances m, times s, angles deg). ``hand_x..z`` are
+    the placement of a static hand and empty (NaN) for a moving one (``human_motion``)."""
 
     run_id: str
     experiment: str
@@ -63,6 +64,9 @@ class RunSummary:
     free_drive_push_impulse_ns: float = 0.0
     guiding_contacts: int = 0
     stalled: bool = False
+    controller: str = ""
+    human_motion: str = "static"
+    config_hash: str = ""
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -103,6 +107,9 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         count[Mode(m)] += 1
     switches = sum(a != b for a, b in pairwise(modes))
     c = cfg.controller
+    # the hand columns say where a static hand was; a moving hand has no one position
+    static = cfg.human.motion == "static"
+    hand = spec.scenario.position if static else (float("nan"),) * 3
     return RunSummary(
         run_id=spec.run_id,
         experiment=spec.experiment,
@@ -113,9 +120,9 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         d_act_m=c.d_act,
         d_dct_m=c.d_dct,
         seed=spec.seed,
-        hand_x=spec.scenario.position[0],
-        hand_y=spec.scenario.position[1],
-        hand_z=spec.scenario.position[2],
+        hand_x=hand[0],
+        hand_y=hand[1],
+        hand_z=hand[2],
         hand_radius_m=cfg.human.radius_m,
         reached_goal=outcome.progress.reached_goal,
         duration_s=_duration(outcome),
@@ -149,6 +156,9 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         free_drive_push_impulse_ns=round(outcome.progress.push_impulse_ns, 6),
         guiding_contacts=outcome.contacts.guiding_events,
         stalled=outcome.progress.stalled,
+        controller=c.kind,
+        human_motion=cfg.human.motion,
+        config_hash=spec.config_hash,
     )
 
 

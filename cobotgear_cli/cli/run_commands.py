@@ -73,6 +73,18 @@ def _experiment(req: ExperimentRequest) -> None:
     cols = TASK_COLUMNS if is_task else POINT_COLUMNS
     typer.echo(df[cols].to_string(index=False, float_format=lambda v: f"{v:.4f}"))
     pngs = ", ".join(str(f) for f in done.figures if f.suffix == ".png")
+    res = done.result
+    if req.resume:
+        typer.echo(
+            f"resume: kept {res.kept} finished run(s) (same config_hash, files match their "
+            f"manifest), reran {len(p.runs) - res.kept}"
+        )
+    if res.stale:
+        stale = p.out_dir / "stale"
+        where = stale / res.stale[0].relative_to(stale).parts[0]
+        names = ", ".join(str(s.relative_to(where)) for s in res.stale[:4])
+        more = f" and {len(res.stale) - 4} more" if len(res.stale) > 4 else ""
+        typer.echo(f"moved aside what this command does not produce: {names}{more} -> {where}/")
     typer.echo(
         f"wrote {p.out_dir}/summary.csv, {len(p.runs)} traces, {pngs} "
         f"in {time.perf_counter() - t0:.1f} s"

@@ -201,6 +201,12 @@ class HumanConfig(_Model):
     def _some(self) -> HumanConfig:
         if self.position is not None:
             _finite_vec(self.position)
+            if self.motion != "static":  # the summary would report a hand never simulated
+                raise ValueError(
+                    f"human.position is ignored by human.motion = '{self.motion}' (only "
+                    "'static' places the hand there); drop human.position or set "
+                    "human.motion = 'static'"
+                )
         if self.motion == "static" and self.position is None and not self.placements:
             raise ValueError("give human.position or at least one [[human.placements]]")
         if self.motion == "reaches" and not self.reaches:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 from matplotlib.patches import Circle
 
@@ -49,12 +50,14 @@ def draw_xy_paths(results_dir: Path, hand_radius_m: float | None = None) -> list
         rows = summary[summary["scenario"] == sc].sort_values(col)
         n = len(rows)
         hand = (float(rows["hand_x"].iloc[0]), float(rows["hand_y"].iloc[0]))
-        ax.add_patch(Circle(hand, radius, color="tab:red", alpha=0.6, label="hand"))
+        static = np.isfinite(hand).all()  # a moving hand (human_motion) has no one place
+        if static:
+            ax.add_patch(Circle(hand, radius, color="tab:red", alpha=0.6, label="hand"))
         for i, (_, r) in enumerate(rows.iterrows()):
             colour = cmap(i / max(n - 1, 1) * 0.9)
             tr = traces[r["run_id"]]
             ax.plot(tr["tcp_x"], tr["tcp_y"], color=colour, lw=1.6, label=fmt.format(r[col]))
-            if sweep == "d_at" or i == 0:
+            if static and (sweep == "d_at" or i == 0):
                 ax.add_patch(
                     Circle(
                         hand,

@@ -22,6 +22,7 @@ class RunSpec:
     scenario: Placement
     config: ExperimentConfig
     seed: int
+    config_hash: str = ""  # study/identity.py: what determines the run's numbers
 
 
 @dataclass(frozen=True, slots=True)

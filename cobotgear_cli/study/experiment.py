@@ -64,6 +64,7 @@ def run_experiment(
     resume: bool = False,
     on_done: Callable[[RunSummary], None] | None = None,
 ) -> ExperimentRun:
-    """Execute the plan and draw its figures from the CSVs just written."""
-    result = execute(p, workers=workers, on_done=on_done, resume=resume)
-    return ExperimentRun(result, tuple(draw_all(p.out_dir)))
+    """Execute the plan and draw its figures from the CSVs just written (under the
+    folder's lock, so that figures it no longer draws are moved aside)."""
+    result = execute(p, workers=workers, on_done=on_done, resume=resume, draw=draw_all)
+    return ExperimentRun(result, result.figures)

@@ -1,57 +1,74 @@
-"""``--resume``: which results of an earlier, interrupted command can be kept.
+"""``--resume``: which results of an earlier command can be kept.
 
-One place for every command that resumes: ``run`` and ``sweep`` keep the rows of
-``summary.csv`` whose run folder has its trace and meta; ``evaluate`` keeps the rows of
-``evaluation.csv``, keyed by (episode, controller).
+A result is kept only when it is provably what the command would compute now:
+
+- ``run`` and ``sweep``: a run folder is kept when its manifest verifies (sizes and
+  SHA-256 of ``trace.csv``, ``meta.json`` and the rest, ``study/manifest.py``) and its
+  stored ``config_hash`` equals the one of the planned run (``study/identity.py``). Its
+  summary row is taken from its own ``meta.json``, never from ``summary.csv``, so an
+  edited summary row is not kept.
+- ``evaluate``: the rows of ``evaluation.csv`` are kept when the file verifies against
+  ``evaluation.manifest.json`` and the row's ``config_hash`` equals the one of the
+  planned (episode, controller) job; every other row is simulated again.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable
+import json
+from collections.abc import Hashable, Mapping
 from pathlib import Path
 
 import pandas as pd
 
+from cobotgear_cli.study.manifest import MANIFEST, verified
 
-def read_rows(path: Path) -> list[dict] | None:
-    """The rows of a CSV the tool wrote, or None when it is missing or unreadable."""
-    if not path.is_file():
+EVAL_MANIFEST = "evaluation.manifest.json"
+RUN_FILES = ("trace.csv", "meta.json")
+
+
+def kept_run_row(run_dir: Path, config_hash: str) -> dict | None:
+    """The summary row of a finished run folder whose files and identity check out."""
+    manifest = verified(run_dir / MANIFEST, RUN_FILES)
+    if manifest is None or manifest.get("config_hash") != config_hash:
         return None
     try:
-        df = pd.read_csv(path)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError):
+        meta = json.loads((run_dir / "meta.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
         return None
-    return df.to_dict("records")
+    row = meta.get("summary") if isinstance(meta, dict) else None
+    if meta.get("config_hash") != config_hash or not isinstance(row, dict):
+        return None
+    return row if row.get("config_hash") == config_hash else None
 
 
-def keep_rows(
-    path: Path, key: Callable[[dict], Hashable], keep: Callable[[Hashable, dict], bool]
+def finished_summary_rows(out_dir: Path, wanted: Mapping[str, str]) -> dict[str, dict]:
+    """Rows of the finished runs under ``out_dir/runs`` for ``wanted`` (run ID ->
+    config_hash) that can be kept."""
+    rows = {}
+    for rid, h in wanted.items():
+        row = kept_run_row(out_dir / "runs" / rid, h)
+        if row is not None:
+            rows[rid] = row
+    return rows
+
+
+def finished_episode_rows(
+    path: Path, wanted: Mapping[tuple[int, str], str]
 ) -> dict[Hashable, dict]:
-    """Rows of ``path`` by ``key(row)``, only those for which ``keep(key, row)`` holds."""
-    rows = read_rows(path) or []
+    """Rows of an ``evaluation.csv`` by (episode, controller) that can be kept, for
+    ``wanted`` ((episode, controller) -> config_hash)."""
+    if verified(path.parent / EVAL_MANIFEST, (path.name,)) is None:
+        return {}
+    try:
+        df = pd.read_csv(path, dtype={"config_hash": str}, float_precision="round_trip")
+    except (OSError, ValueError, pd.errors.ParserError, pd.errors.EmptyDataError):
+        return {}
     out: dict[Hashable, dict] = {}
-    for row in rows:
+    for row in df.to_dict("records"):
         try:
-            k = key(row)
+            key = (int(row["episode"]), str(row["controller"]))
         except (KeyError, TypeError, ValueError):
             continue
-        if keep(k, row):
-            out[k] = row
+        if key in wanted and row.get("config_hash") == wanted[key]:
+            out[key] = row
     return out
-
-
-def finished_summary_rows(out_dir: Path, wanted: set[str]) -> dict[str, dict]:
-    """Rows of ``out_dir/summary.csv`` for the wanted run IDs whose trace and meta exist."""
-
-    def keep(rid: Hashable, _row: dict) -> bool:
-        run = out_dir / "runs" / str(rid)
-        return rid in wanted and (run / "trace.csv").is_file() and (run / "meta.json").is_file()
-
-    return keep_rows(out_dir / "summary.csv", lambda r: str(r["run_id"]), keep)  # type: ignore[return-value]
-
-
-def finished_episode_rows(path: Path) -> dict[tuple[int, str], dict]:
-    """Rows of an ``evaluation.csv`` by (episode, controller)."""
-    return keep_rows(  # type: ignore[return-value]
-        path, lambda r: (int(r["episode"]), str(r["controller"])), lambda _k, _r: True
-    )

@@ -4,7 +4,9 @@
 written; ``execute`` runs the plan through the one road (``study/road.py``) and the one
 executor, and writes the output contract (``study/writing.py``): ``DIR/runs/<run_id>/``
 and ``DIR/summary.csv``, the summary after every finished run so that an interrupted
-sweep leaves it consistent.
+sweep leaves it consistent. One command writes into a folder at a time
+(``study/lock.py``); a folder of another command is refused and what the command neither
+produces nor keeps is moved aside (``study/outdir.py``).
 """
 
 from __future__ import annotations
@@ -26,10 +28,17 @@ from cobotgear_cli.sim.setup import (
     robot_model,
     start_configuration,
 )
+from cobotgear_cli.study.atomic import recover
 from cobotgear_cli.study.executor import run_ordered
+from cobotgear_cli.study.identity import config_hash
+from cobotgear_cli.study.lock import output_lock
+from cobotgear_cli.study.outdir import check_owner, move_stale, stale_figures, stale_runs
 from cobotgear_cli.study.resume import finished_summary_rows
 from cobotgear_cli.study.road import RunResult, RunSpec, simulate_run
 from cobotgear_cli.study.writing import write_run, write_summary
+
+#: Figures the runs write themselves (not drawn from the CSVs): never stale.
+RUN_FIGURES = ("scene.png",)
 
 
 @dataclass(frozen=True, slots=True)
@@ -49,6 +58,9 @@ class ExperimentResult:
     plan: Plan
     summaries: tuple[RunSummary, ...]
     rows: tuple[dict, ...] = ()
+    kept: int = 0  # finished runs kept by --resume (identity and files verified)
+    stale: tuple[Path, ...] = ()  # where the stale entries of the folder were moved
+    figures: tuple[Path, ...] = ()
 
     @property
     def summary(self) -> pd.DataFrame:
@@ -107,8 +119,36 @@ def plan(
             hand = human_motion(cfg, sc, seed)  # validates reaches and replay files
             check_start_clear(cfg, sc, q0, hand)
             rid = _run_id(cfg, sc.name, seed)
-            runs.append(RunSpec(rid, cfg.experiment.name, sc, cfg, seed))
+            h = config_hash(cfg, seed, sc)
+            runs.append(RunSpec(rid, cfg.experiment.name, sc, cfg, seed, h))
+    _check_unique(runs, sweep)
     return Plan(config.experiment.name, sweep or "none", tuple(runs), out_dir)
+
+
+def _check_unique(runs: list[RunSpec], sweep: str | None) -> None:
+    """Two runs never share a run ID (their folders and summary rows would collide)."""
+    seen: dict[str, RunSpec] = {}
+    for r in runs:
+        if r.run_id in seen:
+            a, b = seen[r.run_id].config, r.config
+            key = SWEEP_KEYS.get(sweep or "", "")
+            what = (
+                f"sweep values {_get(a, key)!r} and {_get(b, key)!r}"
+                if key
+                else "two runs"
+            )
+            raise ConfigError(
+                f"{what} give the same run ID '{r.run_id}' (labels keep 6 significant "
+                "digits); give values that differ within 6 significant digits"
+            )
+        seen[r.run_id] = r
+
+
+def _get(cfg: ExperimentConfig, dotted: str) -> object:
+    node: object = cfg
+    for part in dotted.split("."):
+        node = getattr(node, part)
+    return node
 
 
 class _Job:
@@ -123,8 +163,9 @@ class _Job:
 
 
 def finished_rows(p: Plan) -> dict[str, dict]:
-    """Rows of ``summary.csv`` for runs of this plan whose trace and meta are on disk."""
-    return finished_summary_rows(p.out_dir, {s.run_id for s in p.runs})
+    """Summary rows of the runs of this plan that ``--resume`` keeps: finished, with the
+    same ``config_hash`` and files that match their manifest."""
+    return finished_summary_rows(p.out_dir, {s.run_id: s.config_hash for s in p.runs})
 
 
 def execute(
@@ -132,17 +173,41 @@ def execute(
     workers: int = 1,
     on_done: Callable[[RunSummary], None] | None = None,
     resume: bool = False,
+    draw: Callable[[Path], list[Path]] | None = None,
 ) -> ExperimentResult:
     """Simulate every run of the plan and write the output contract under ``p.out_dir``.
 
-    With ``resume``, runs already finished in ``p.out_dir`` (listed in its summary.csv,
-    with their trace and meta) are kept and not simulated again. Ctrl-C raises
+    With ``resume``, runs already finished in ``p.out_dir`` with the same identity and
+    intact files (:func:`finished_rows`) are kept and not simulated again. Run folders
+    the plan does not have (and, with ``draw``, figures it no longer draws) are moved
+    into ``DIR/stale/``. Holds the folder's lock throughout. Ctrl-C raises
     :class:`RunInterrupted` after the finished runs are saved.
     """
     out = p.out_dir
+    with output_lock(out):
+        check_owner(out, p.experiment, p.sweep)
+        recover(out / "runs")
+        return _execute_locked(p, workers, on_done, resume, draw)
+
+
+def _execute_locked(
+    p: Plan,
+    workers: int,
+    on_done: Callable[[RunSummary], None] | None,
+    resume: bool,
+    draw: Callable[[Path], list[Path]] | None,
+) -> ExperimentResult:
+    out = p.out_dir
     rows: dict[str, dict] = finished_rows(p) if resume else {}
-    new: list[RunSummary] = []
+    kept = len(rows)
     order = {s.run_id: i for i, s in enumerate(p.runs)}
+    moved = move_stale(out, stale_runs(out, order))
+    _write_experiment_json(p)
+    if rows:
+        write_summary(out, rows, order)
+    else:
+        (out / "summary.csv").unlink(missing_ok=True)  # it listed runs about to be rerun
+    new: list[RunSummary] = []
     todo = [spec for spec in p.runs if spec.run_id not in rows]
     try:
         for spec, res in run_ordered(_Job(p.sweep), todo, workers):
@@ -154,20 +219,30 @@ def execute(
                 on_done(res.summary)
     except (KeyboardInterrupt, BrokenProcessPool):
         raise RunInterrupted(len(rows), len(p.runs), out) from None
-    if not todo and rows:
-        write_summary(out, rows, order)
-    write_json(
-        out / "experiment.json",
-        {
-            "experiment": p.experiment,
-            "sweep": p.sweep,
-            "runs": [s.run_id for s in p.runs],
-            "versions": package_versions(),
-            "git_commit": git_commit(),
-        },
-    )
+    figures: list[Path] = []
+    if draw is not None:
+        figures = draw(out)
+        moved += move_stale(out, stale_figures(out, figures, RUN_FIGURES))
     return ExperimentResult(
         p,
         tuple(sorted(new, key=lambda s: order[s.run_id])),
         tuple(rows[k] for k in sorted(rows, key=order.__getitem__)),
+        kept=kept,
+        stale=tuple(moved),
+        figures=tuple(figures),
+    )
+
+
+def _write_experiment_json(p: Plan) -> None:
+    """``experiment.json``: which command the folder belongs to, and its runs."""
+    write_json(
+        p.out_dir / "experiment.json",
+        {
+            "experiment": p.experiment,
+            "sweep": p.sweep,
+            "runs": [s.run_id for s in p.runs],
+            "config_hashes": [s.config_hash for s in p.runs],
+            "versions": package_versions(),
+            "git_commit": git_commit(),
+        },
     )

@@ -1,8 +1,10 @@
 """The output contract of a run or sweep directory, written atomically:
 
 - ``DIR/runs/<run_id>/trace.csv`` (and ``baseline_trace.csv`` for the tasks),
-  ``animation.gif`` with ``--render``, and ``meta.json`` (effective config, seed,
-  versions, commit) written last;
+  ``animation.gif`` with ``--render``, ``meta.json`` (effective config, seed, versions,
+  commit, ``config_hash``, the summary row) and ``manifest.json`` (sizes and SHA-256 of
+  the others) written last, all in a temporary folder renamed into place when complete
+  (``study/atomic.py``);
 - ``DIR/figures/scene.png`` for the tasks;
 - ``DIR/summary.csv``: one row per finished run, in plan order.
 """
@@ -14,6 +16,9 @@ from pathlib import Path
 import pandas as pd
 
 from cobotgear_cli.outputs import atomic_write_csv, git_commit, package_versions, write_json
+from cobotgear_cli.study.atomic import staged_dir
+from cobotgear_cli.study.identity import input_files
+from cobotgear_cli.study.manifest import write_folder_manifest
 from cobotgear_cli.study.road import RunResult, RunSpec
 
 
@@ -30,12 +35,19 @@ def run_meta(spec: RunSpec, sweep: str, tcp_offset: tuple[float, float, float]) 
         "frames": "positions in UR base frame (URDF link 'base'), m; tcp_offset in flange frame",
         "versions": package_versions(),
         "git_commit": git_commit(),
+        "config_hash": spec.config_hash,
+        "inputs": input_files(spec.config),
     }
 
 
 def write_run(out: Path, spec: RunSpec, res: RunResult, sweep: str) -> None:
-    """Write one run's folder (and the task's scene picture) under ``out``."""
-    run_dir = out / "runs" / spec.run_id
+    """Write one run's folder (and the task's scene picture) under ``out``: all of it or,
+    on a failure, nothing (the previous folder of that run stays)."""
+    with staged_dir(out / "runs" / spec.run_id) as run_dir:
+        _write_files(out, run_dir, spec, res, sweep)
+
+
+def _write_files(out: Path, run_dir: Path, spec: RunSpec, res: RunResult, sweep: str) -> None:
     outcome = res.outcome
     atomic_write_csv(run_dir / "trace.csv", outcome.trace)
     if res.baseline is not None:
@@ -48,7 +60,9 @@ def write_run(out: Path, spec: RunSpec, res: RunResult, sweep: str) -> None:
             save_gif(run_dir / "animation.gif", list(media.frames), spec.config.sim.render_fps)
         if media.snapshot is not None:
             save_png(out / "figures" / "scene.png", media.snapshot)
-    write_json(run_dir / "meta.json", run_meta(spec, sweep, outcome.tcp_offset))
+    meta = run_meta(spec, sweep, outcome.tcp_offset)
+    write_json(run_dir / "meta.json", {**meta, "summary": res.summary.as_row()})
+    write_folder_manifest(run_dir, spec.config_hash)
 
 
 def write_summary(out: Path, rows: dict[str, dict], order: dict[str, int]) -> None:

@@ -1,0 +1,80 @@
+"""Run identity: one hash of everything that determines a run's numbers.
+
+The identity of a run is its effective config (which names the controller), its seed, its
+hand placement, the SHA-256 of every input file the run reads (the replay CSV of
+``human.motion = "replay"``) and the versions of the packages that compute the numbers.
+``config_hash`` is the first 16 hex digits of the SHA-256 of that identity as canonical
+JSON; it is written to ``meta.json``, ``summary.csv`` and ``evaluation.csv``, and
+``--resume`` keeps a result only when its stored hash equals the one computed now.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+from cobotgear_cli.config import ExperimentConfig, Placement
+from cobotgear_cli.errors import InputFileError
+from cobotgear_cli.outputs import package_versions
+
+#: Bumped when the meaning of the identity changes (old hashes then never match).
+IDENTITY_SCHEMA = 1
+#: Hex digits of the SHA-256 kept in ``config_hash`` (64 bits: readable, and a chance
+#: collision between two configs is ~1e-19 per pair).
+HASH_DIGITS = 16
+#: The packages whose versions enter the identity: they compute the numbers.
+NUMERIC_PACKAGES = ("cobotgear", "pybullet", "pin", "numpy")
+
+
+def file_sha256(path: Path) -> str:
+    """SHA-256 of a file's bytes (read in 1 MiB chunks); InputFileError when unreadable."""
+    digest = hashlib.sha256()
+    try:
+        with path.open("rb") as fh:
+            for chunk in iter(lambda: fh.read(1 << 20), b""):
+                digest.update(chunk)
+    except OSError as exc:
+        raise InputFileError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    return digest.hexdigest()
+
+
+@lru_cache(maxsize=1)
+def _numeric_versions() -> tuple[tuple[str, str], ...]:
+    versions = package_versions()
+    return tuple((name, versions.get(name, "not installed")) for name in NUMERIC_PACKAGES)
+
+
+def input_files(cfg: ExperimentConfig) -> dict[str, str]:
+    """The input files the run reads, by config key: their SHA-256."""
+    h = cfg.human
+    if h.motion == "replay" and h.replay_csv:
+        return {"human.replay_csv": file_sha256(Path(h.replay_csv))}
+    return {}
+
+
+def run_identity(cfg: ExperimentConfig, seed: int, scenario: Placement) -> dict[str, Any]:
+    """Everything that determines the numbers of one run, as plain JSON data."""
+    return {
+        "schema": IDENTITY_SCHEMA,
+        "config": cfg.model_dump(mode="json"),
+        "controller": cfg.controller.kind,
+        "seed": int(seed),
+        "scenario": scenario.model_dump(mode="json"),
+        "inputs": input_files(cfg),
+        "versions": dict(_numeric_versions()),
+    }
+
+
+def identity_hash(identity: dict[str, Any]) -> str:
+    """``config_hash``: the first :data:`HASH_DIGITS` hex digits of the SHA-256 of the
+    identity as canonical JSON (sorted keys, no spaces)."""
+    text = json.dumps(identity, sort_keys=True, separators=(",", ":"), allow_nan=True)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:HASH_DIGITS]
+
+
+def config_hash(cfg: ExperimentConfig, seed: int, scenario: Placement) -> str:
+    """The ``config_hash`` of one run."""
+    return identity_hash(run_identity(cfg, seed, scenario))
