@@ -58,10 +58,16 @@ TASK_COLUMNS = [
 
 def _experiment(req: ExperimentRequest) -> None:
     """Plan, run with a progress bar, and print the summary of one request."""
-    from cobotgear_cli.study.experiment import plan_request, run_experiment, runs_to_do
+    from cobotgear_cli.study.experiment import (
+        plan_request,
+        preflight,
+        run_experiment,
+        runs_to_do,
+    )
 
     t0 = time.perf_counter()
     p = plan_request(req)
+    preflight(p)
     label = f"{p.experiment} {'sweep ' + p.sweep if p.sweep != 'none' else 'run'}"
     todo = runs_to_do(p, req.resume)
     with typer.progressbar(length=todo, label=label, file=sys.stderr) as bar:

@@ -97,6 +97,12 @@ def evaluate(
         )
     wall = time.perf_counter() - t0
     typer.echo((out / "comparison.md").read_text())
+    if resume:
+        kept = int(df.attrs.get("kept", 0))
+        typer.echo(
+            f"resume: kept {kept} row(s) (same config_hash, evaluation.csv matching its "
+            f"manifest), reran {len(df) - kept}"
+        )
     typer.echo(
         f"{len(df)} rows in {out}/evaluation.csv, {wall:.1f} s "
         f"({len(df) / wall:.2f} episodes/s with {workers} workers)"

@@ -24,7 +24,11 @@ from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_jso
 from cobotgear_cli.sim.setup import human_motion
 from cobotgear_cli.study.episodes import Episode, episode_jobs
 from cobotgear_cli.study.executor import run_ordered
-from cobotgear_cli.study.resume import finished_episode_rows
+from cobotgear_cli.study.identity import config_hash
+from cobotgear_cli.study.lock import output_lock
+from cobotgear_cli.study.manifest import write_manifest
+from cobotgear_cli.study.outdir import check_owner
+from cobotgear_cli.study.resume import EVAL_MANIFEST, finished_episode_rows
 from cobotgear_cli.study.road import RunSpec, simulate_baseline, simulate_run
 
 TASKS = ("triangle", "pick-and-place")
@@ -43,6 +47,7 @@ EVAL_COLUMNS = [
     "protective_stops",
     *[f"time_{m}_s" for m in MODES],
     "worst_case",
+    "config_hash",
 ]
 
 
@@ -50,10 +55,17 @@ def _episode_config(ep: Episode) -> ExperimentConfig:
     return load_config(ep.task, values=ep.overrides())
 
 
+def episode_hash(ep: Episode) -> str:
+    """The ``config_hash`` of one (episode, controller) job (``study/identity.py``)."""
+    cfg = _episode_config(ep)
+    return config_hash(cfg, ep.seed, cfg.human.scenarios()[0])
+
+
 def run_episode(ep: Episode) -> dict[str, object]:
     """Simulate one (episode, controller) pair and return its evaluation row."""
     cfg = _episode_config(ep)
-    spec = RunSpec(f"ep{ep.episode}", ep.task, cfg.human.scenarios()[0], cfg, ep.seed)
+    sc = cfg.human.scenarios()[0]
+    spec = RunSpec(f"ep{ep.episode}", ep.task, sc, cfg, ep.seed, config_hash(cfg, ep.seed, sc))
     res = simulate_run(spec, "evaluate")
     s = res.summary
     modes = pd.Series(res.outcome.tick_modes).value_counts()
@@ -75,6 +87,7 @@ def run_episode(ep: Episode) -> dict[str, object]:
     for m in MODES:
         row[f"time_{m}_s"] = round(float(modes.get(m, 0)) * period, 6)
     row["worst_case"] = ep.worst_case
+    row["config_hash"] = spec.config_hash
     return row
 
 
@@ -110,14 +123,49 @@ def evaluate(
     report: bool = True,
 ) -> pd.DataFrame:
     """Run the paired episodes and write evaluation.csv, comparison.csv/.md and (with
-    ``report``) the figures under ``out``; returns the evaluation table."""
+    ``report``) the figures under ``out``; returns the evaluation table, whose
+    ``attrs["kept"]`` counts the rows ``resume`` kept (same ``config_hash``, file
+    matching ``evaluation.manifest.json``). Holds ``out``'s lock throughout."""
     _check(task, episodes, controllers)
     jobs = episode_jobs(task, episodes, controllers, seed)
     for job in jobs[: len(controllers)]:  # validate the episode configs before writing
         cfg = _episode_config(job)
         human_motion(cfg, cfg.human.scenarios()[0], job.seed)
+    with output_lock(out):
+        check_owner(out, None)
+        df = _evaluate_locked(
+            task,
+            episodes,
+            controllers,
+            out,
+            seed,
+            workers,
+            scheduler,
+            resume,
+            progress,
+            report,
+            jobs,
+        )
+    return df
+
+
+def _evaluate_locked(
+    task: str,
+    episodes: int,
+    controllers: tuple[str, ...],
+    out: Path,
+    seed: int,
+    workers: int,
+    scheduler: str | None,
+    resume: bool,
+    progress: Callable[[int], None] | None,
+    report: bool,
+    jobs: list[Episode],
+) -> pd.DataFrame:
     path = out / "evaluation.csv"
-    done = finished_episode_rows(path) if resume else {}
+    wanted = {(j.episode, j.controller): episode_hash(j) for j in jobs} if resume else {}
+    done = finished_episode_rows(path, wanted) if resume else {}
+    kept = len(done)
     todo = [j for j in jobs if (j.episode, j.controller) not in done]
     order = {(j.episode, j.controller): k for k, j in enumerate(jobs)}
 
@@ -133,7 +181,7 @@ def evaluate(
                 base = row  # type: ignore[assignment]
                 continue
             done[(item.episode, item.controller)] = row  # type: ignore[assignment]
-            atomic_write_csv(path, pd.DataFrame(ordered(), columns=EVAL_COLUMNS))
+            _write_rows(path, pd.DataFrame(ordered(), columns=EVAL_COLUMNS))
             if progress:
                 progress(1)
     except (KeyboardInterrupt, BrokenProcessPool):
@@ -145,7 +193,14 @@ def evaluate(
     df = pd.DataFrame(ordered(), columns=EVAL_COLUMNS)
     df["overhead_s"] = df["task_time_s"].astype(float) - base
     _write_tables(out, df, task, episodes, controllers, seed, base, report)
+    df.attrs["kept"] = kept
     return df
+
+
+def _write_rows(path: Path, df: pd.DataFrame) -> None:
+    """``evaluation.csv`` and then its manifest (what ``--resume`` verifies)."""
+    atomic_write_csv(path, df)
+    write_manifest(path.parent / EVAL_MANIFEST, [path])
 
 
 def _job(item: Episode | str) -> dict[str, object] | float:
@@ -165,7 +220,7 @@ def _write_tables(
 ) -> None:
     from cobotgear_cli.report.evaluation import comparison_markdown, draw_evaluation
 
-    atomic_write_csv(out / "evaluation.csv", df)
+    _write_rows(out / "evaluation.csv", df)
     cmp = comparison(df)
     atomic_write_csv(out / "comparison.csv", cmp)
     atomic_write_text(out / "comparison.md", comparison_markdown(cmp))

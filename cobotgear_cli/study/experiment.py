@@ -12,6 +12,8 @@ from cobotgear_cli.analysis.metrics import RunSummary
 from cobotgear_cli.config import load_config
 from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.report.figures import draw_all
+from cobotgear_cli.study.lock import output_lock
+from cobotgear_cli.study.outdir import check_owner
 from cobotgear_cli.study.runs import ExperimentResult, Plan, execute, finished_rows, plan
 
 
@@ -51,6 +53,13 @@ def plan_request(req: ExperimentRequest) -> Plan:
     return plan(
         cfg, req.out or default_out, seed=req.seed, sweep=req.sweep, values=req.sweep_values
     )
+
+
+def preflight(p: Plan) -> None:
+    """Refuse at once, before any simulation, a folder that another command is writing
+    into (OutputBusy) or that holds another command's results (OutputConflict)."""
+    with output_lock(p.out_dir):
+        check_owner(p.out_dir, p.experiment, p.sweep)
 
 
 def runs_to_do(p: Plan, resume: bool) -> int:

@@ -132,11 +132,7 @@ def _check_unique(runs: list[RunSpec], sweep: str | None) -> None:
         if r.run_id in seen:
             a, b = seen[r.run_id].config, r.config
             key = SWEEP_KEYS.get(sweep or "", "")
-            what = (
-                f"sweep values {_get(a, key)!r} and {_get(b, key)!r}"
-                if key
-                else "two runs"
-            )
+            what = f"sweep values {_get(a, key)!r} and {_get(b, key)!r}" if key else "two runs"
             raise ConfigError(
                 f"{what} give the same run ID '{r.run_id}' (labels keep 6 significant "
                 "digits); give values that differ within 6 significant digits"
@@ -205,8 +201,8 @@ def _execute_locked(
     _write_experiment_json(p)
     if rows:
         write_summary(out, rows, order)
-    else:
-        (out / "summary.csv").unlink(missing_ok=True)  # it listed runs about to be rerun
+    elif moved:  # the old summary lists runs that are no longer there
+        (out / "summary.csv").unlink(missing_ok=True)
     new: list[RunSummary] = []
     todo = [spec for spec in p.runs if spec.run_id not in rows]
     try:
