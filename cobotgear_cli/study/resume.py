@@ -16,14 +16,18 @@ from __future__ import annotations
 
 import json
 from collections.abc import Hashable, Mapping
+from dataclasses import fields
 from pathlib import Path
 
 import pandas as pd
 
+from cobotgear_cli.analysis.metrics import RunSummary
 from cobotgear_cli.study.manifest import MANIFEST, verified
 
 EVAL_MANIFEST = "evaluation.manifest.json"
 RUN_FILES = ("trace.csv", "meta.json")
+#: The columns of a summary row, in ``summary.csv`` order.
+SUMMARY_FIELDS = tuple(f.name for f in fields(RunSummary))
 
 
 def kept_run_row(run_dir: Path, config_hash: str) -> dict | None:
@@ -38,7 +42,9 @@ def kept_run_row(run_dir: Path, config_hash: str) -> dict | None:
     row = meta.get("summary") if isinstance(meta, dict) else None
     if meta.get("config_hash") != config_hash or not isinstance(row, dict):
         return None
-    return row if row.get("config_hash") == config_hash else None
+    if row.get("config_hash") != config_hash or set(row) != set(SUMMARY_FIELDS):
+        return None
+    return {k: row[k] for k in SUMMARY_FIELDS}  # meta.json sorts its keys
 
 
 def finished_summary_rows(out_dir: Path, wanted: Mapping[str, str]) -> dict[str, dict]:
