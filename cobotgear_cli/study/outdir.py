@@ -51,13 +51,14 @@ def check_owner(out: Path, experiment: str | None, sweep: str = "none") -> None:
         )
 
 
-def move_stale(out: Path, entries: Iterable[Path]) -> list[Path]:
-    """Move ``entries`` (under ``out``) into ``out/stale/<UTC time>-<pid>/``, keeping
-    their relative paths; returns where they went."""
-    entries = list(entries)
-    if not entries:
-        return []
-    dest = out / STALE / f"{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-{os.getpid()}"
+def stale_dest(out: Path) -> Path:
+    """Where one command moves its stale entries: ``out/stale/<UTC time>-<pid>/``."""
+    return out / STALE / f"{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-{os.getpid()}"
+
+
+def move_stale(out: Path, entries: Iterable[Path], dest: Path) -> list[Path]:
+    """Move ``entries`` (under ``out``) into ``dest``, keeping their relative paths;
+    returns where they went."""
     moved = []
     for e in entries:
         target = dest / e.relative_to(out)

@@ -32,7 +32,13 @@ from cobotgear_cli.study.atomic import recover
 from cobotgear_cli.study.executor import run_ordered
 from cobotgear_cli.study.identity import config_hash
 from cobotgear_cli.study.lock import output_lock
-from cobotgear_cli.study.outdir import check_owner, move_stale, stale_figures, stale_runs
+from cobotgear_cli.study.outdir import (
+    check_owner,
+    move_stale,
+    stale_dest,
+    stale_figures,
+    stale_runs,
+)
 from cobotgear_cli.study.resume import finished_summary_rows
 from cobotgear_cli.study.road import RunResult, RunSpec, simulate_run
 from cobotgear_cli.study.writing import write_run, write_summary
@@ -197,8 +203,10 @@ def _execute_locked(
     rows: dict[str, dict] = finished_rows(p) if resume else {}
     kept = len(rows)
     order = {s.run_id: i for i, s in enumerate(p.runs)}
-    moved = move_stale(out, stale_runs(out, order))
-    _write_experiment_json(p)
+    dest = stale_dest(out)
+    moved = move_stale(out, stale_runs(out, order), dest)
+    if not (out / "experiment.json").is_file():  # claim a new folder for this command
+        _write_experiment_json(p)
     if rows:
         write_summary(out, rows, order)
     elif moved:  # the old summary lists runs that are no longer there
@@ -215,10 +223,11 @@ def _execute_locked(
                 on_done(res.summary)
     except (KeyboardInterrupt, BrokenProcessPool):
         raise RunInterrupted(len(rows), len(p.runs), out) from None
+    _write_experiment_json(p)
     figures: list[Path] = []
     if draw is not None:
         figures = draw(out)
-        moved += move_stale(out, stale_figures(out, figures, RUN_FIGURES))
+        moved += move_stale(out, stale_figures(out, figures, RUN_FIGURES), dest)
     return ExperimentResult(
         p,
         tuple(sorted(new, key=lambda s: order[s.run_id])),

@@ -37,7 +37,7 @@ def test_config_hash_covers_the_replay_file_contents(tmp_path):
 
 def test_close_sweep_values_are_refused_not_collapsed(tmp_path):
     cfg = load_config("point-to-point")
-    with pytest.raises(ConfigError, match="0.1200004.*same run ID"):
+    with pytest.raises(ConfigError, match=r"0\.1200004.*same run ID"):
         plan(cfg, tmp_path, sweep="d_at", values=[0.12, 0.1200004])
     p = plan(cfg, tmp_path, sweep="d_at", values=[0.12, 0.1201])  # distinct labels: fine
     ids = [s.run_id for s in p.runs]
