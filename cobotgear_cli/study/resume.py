@@ -66,7 +66,7 @@ def finished_episode_rows(
     if verified(path.parent / EVAL_MANIFEST, (path.name,)) is None:
         return {}
     try:
-        df = pd.read_csv(path, dtype={"config_hash": str}, float_precision="round_trip")
+        df = pd.read_csv(path, dtype={"config_hash": str})
     except (OSError, ValueError, pd.errors.ParserError, pd.errors.EmptyDataError):
         return {}
     out: dict[Hashable, dict] = {}

@@ -1,6 +1,7 @@
 """Fail safe: every tracking-fault type end to end, resume after an interruption."""
 
 import math
+import shutil
 
 import pandas as pd
 import pytest
@@ -60,10 +61,11 @@ def test_resume_completes_an_interrupted_sweep_identically(tmp_path):
     execute(full, workers=1)
     part = plan(cfg, tmp_path / "part", sweep="d_at")
     execute(part, workers=1)
-    # simulate an interruption: the last two runs never finished
+    # simulate an interruption: the last run never finished, the one before lost a file
     s = pd.read_csv(tmp_path / "part" / "summary.csv")
     lost = list(s["run_id"].iloc[-2:])
     s.iloc[:-2].to_csv(tmp_path / "part" / "summary.csv", index=False)
+    shutil.rmtree(tmp_path / "part" / "runs" / lost[1])
     (tmp_path / "part" / "runs" / lost[0] / "meta.json").unlink()
     assert set(finished_rows(part)) == set(s["run_id"].iloc[:-2])
     res = execute(part, workers=1, resume=True)

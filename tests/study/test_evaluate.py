@@ -1,8 +1,10 @@
 """The Monte Carlo evaluation: pairing, determinism across workers and backends, resume."""
 
 import pandas as pd
+import pytest
 
 from cobotgear_cli.analysis.comparison import wilson
+from cobotgear_cli.errors import Interrupted
 from cobotgear_cli.study.episodes import episode_seed, episode_values
 from cobotgear_cli.study.evaluate import evaluate
 
@@ -26,11 +28,43 @@ def test_same_seed_same_csv_across_workers_and_resume(tmp_path):
     evaluate("triangle", 2, CTRLS, tmp_path / "two", seed=1, workers=2)
     a = (tmp_path / "one" / "evaluation.csv").read_bytes()
     assert a == (tmp_path / "two" / "evaluation.csv").read_bytes()
-    # interrupted: keep the first two rows only, then resume
-    part = tmp_path / "two" / "evaluation.csv"
-    pd.read_csv(part).iloc[:2].to_csv(part, index=False)
-    evaluate("triangle", 2, CTRLS, tmp_path / "two", seed=1, workers=1, resume=True)
-    assert part.read_bytes() == a
+    # a real interruption after two rows, then resume
+    part = tmp_path / "part" / "evaluation.csv"
+    with pytest.raises(Interrupted):
+        evaluate("triangle", 2, CTRLS, part.parent, seed=1, workers=1, progress=_stop_after(2))
+    assert len(pd.read_csv(part)) == 2
+    df = evaluate("triangle", 2, CTRLS, part.parent, seed=1, workers=1, resume=True)
+    assert df.attrs["kept"] == 2 and part.read_bytes() == a
+
+
+def _stop_after(n):
+    seen = []
+
+    def progress(_k):
+        seen.append(1)
+        if len(seen) >= n:
+            raise KeyboardInterrupt
+
+    return progress
+
+
+def test_resume_keeps_only_rows_of_the_same_identity_in_an_intact_file(tmp_path):
+    out = tmp_path / "e"
+    evaluate("triangle", 1, CTRLS, out, seed=1, workers=1, report=False)
+    first = pd.read_csv(out / "evaluation.csv", dtype={"config_hash": str})
+    assert first["config_hash"].nunique() == 2  # one identity per (episode, controller)
+    same = evaluate("triangle", 1, CTRLS, out, seed=1, workers=1, resume=True, report=False)
+    assert same.attrs["kept"] == 2  # control
+    other = evaluate("triangle", 1, CTRLS, out, seed=2, workers=1, resume=True, report=False)
+    assert other.attrs["kept"] == 0 and set(other["seed"]) != set(first["seed"])
+    fewer = evaluate("triangle", 1, ("none",), out, seed=2, workers=1, resume=True, report=False)
+    assert fewer.attrs["kept"] == 1 and list(fewer["controller"]) == ["none"]  # never mixed
+    csv = out / "evaluation.csv"
+    edited = pd.read_csv(csv, dtype={"config_hash": str})
+    edited.loc[0, "min_clearance_m"] = 9.99  # an edited row keeps its config_hash
+    edited.to_csv(csv, index=False)
+    again = evaluate("triangle", 1, ("none",), out, seed=2, workers=1, resume=True, report=False)
+    assert again.attrs["kept"] == 0
 
 
 def test_dask_local_cluster_gives_the_same_csv(tmp_path):
