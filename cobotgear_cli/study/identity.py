@@ -6,6 +6,12 @@ hand placement, the SHA-256 of every input file the run reads (the replay CSV of
 ``config_hash`` is the first 16 hex digits of the SHA-256 of that identity as canonical
 JSON; it is written to ``meta.json``, ``summary.csv`` and ``evaluation.csv``, and
 ``--resume`` keeps a result only when its stored hash equals the one computed now.
+
+``config_hash`` names the package *version*; so that ``--resume`` never keeps a result
+of other code under the same version (a developer's checkout), the results also record
+:func:`code_sha256`, the digest of the package's source files, and ``--resume`` requires
+it to match too. It is left out of ``config_hash`` so that the published hash changes
+with a release, not with every edit.
 """
 
 from __future__ import annotations
@@ -45,6 +51,17 @@ def file_sha256(path: Path) -> str:
 def _numeric_versions() -> tuple[tuple[str, str], ...]:
     versions = package_versions()
     return tuple((name, versions.get(name, "not installed")) for name in NUMERIC_PACKAGES)
+
+
+@lru_cache(maxsize=1)
+def code_sha256() -> str:
+    """SHA-256 over the package's Python sources (relative path and bytes, sorted)."""
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for f in sorted(root.rglob("*.py")):
+        digest.update(f.relative_to(root).as_posix().encode("utf-8") + b"\0")
+        digest.update(f.read_bytes() + b"\0")
+    return digest.hexdigest()
 
 
 def input_files(cfg: ExperimentConfig) -> dict[str, str]:

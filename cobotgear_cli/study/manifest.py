@@ -15,7 +15,7 @@ from typing import Any
 
 from cobotgear_cli.errors import InputFileError
 from cobotgear_cli.outputs import write_json
-from cobotgear_cli.study.identity import file_sha256
+from cobotgear_cli.study.identity import code_sha256, file_sha256
 
 MANIFEST = "manifest.json"
 
@@ -25,9 +25,11 @@ def _entry(path: Path) -> dict[str, Any]:
 
 
 def write_manifest(manifest: Path, files: list[Path], config_hash: str = "") -> None:
-    """Write ``manifest`` (atomically) for ``files``, which must be beside it."""
+    """Write ``manifest`` (atomically) for ``files``, which must be beside it, with the
+    ``config_hash`` and the digest of the code that wrote them."""
     entries = {f.name: _entry(f) for f in sorted(files)}
-    write_json(manifest, {"config_hash": config_hash, "files": entries})
+    payload = {"config_hash": config_hash, "code_sha256": code_sha256(), "files": entries}
+    write_json(manifest, payload)
 
 
 def write_folder_manifest(folder: Path, config_hash: str) -> None:

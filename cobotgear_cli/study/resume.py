@@ -4,7 +4,8 @@ A result is kept only when it is provably what the command would compute now:
 
 - ``run`` and ``sweep``: a run folder is kept when its manifest verifies (sizes and
   SHA-256 of ``trace.csv``, ``meta.json`` and the rest, ``study/manifest.py``) and its
-  stored ``config_hash`` equals the one of the planned run (``study/identity.py``). Its
+  stored ``config_hash`` equals the one of the planned run (``study/identity.py``), and
+  it was written by the same code (``code_sha256``). Its
   summary row is taken from its own ``meta.json``, never from ``summary.csv``, so an
   edited summary row is not kept.
 - ``evaluate``: the rows of ``evaluation.csv`` are kept when the file verifies against
@@ -22,6 +23,7 @@ from pathlib import Path
 import pandas as pd
 
 from cobotgear_cli.analysis.metrics import RunSummary
+from cobotgear_cli.study.identity import code_sha256
 from cobotgear_cli.study.manifest import MANIFEST, verified
 
 EVAL_MANIFEST = "evaluation.manifest.json"
@@ -39,7 +41,9 @@ def kept_run_row(run_dir: Path, config_hash: str) -> dict | None:
         meta = json.loads((run_dir / "meta.json").read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
-    row = meta.get("summary") if isinstance(meta, dict) else None
+    if not isinstance(meta, dict) or meta.get("code_sha256") != code_sha256():
+        return None  # written by other code (under the same version)
+    row = meta.get("summary")
     if meta.get("config_hash") != config_hash or not isinstance(row, dict):
         return None
     if row.get("config_hash") != config_hash or set(row) != set(SUMMARY_FIELDS):
@@ -63,7 +67,8 @@ def finished_episode_rows(
 ) -> dict[Hashable, dict]:
     """Rows of an ``evaluation.csv`` by (episode, controller) that can be kept, for
     ``wanted`` ((episode, controller) -> config_hash)."""
-    if verified(path.parent / EVAL_MANIFEST, (path.name,)) is None:
+    manifest = verified(path.parent / EVAL_MANIFEST, (path.name,))
+    if manifest is None or manifest.get("code_sha256") != code_sha256():
         return {}
     try:
         df = pd.read_csv(path, dtype={"config_hash": str})

@@ -17,7 +17,7 @@ import pandas as pd
 
 from cobotgear_cli.outputs import atomic_write_csv, git_commit, package_versions, write_json
 from cobotgear_cli.study.atomic import staged_dir
-from cobotgear_cli.study.identity import input_files
+from cobotgear_cli.study.identity import code_sha256, input_files
 from cobotgear_cli.study.manifest import write_folder_manifest
 from cobotgear_cli.study.road import RunResult, RunSpec
 
@@ -36,6 +36,7 @@ def run_meta(spec: RunSpec, sweep: str, tcp_offset: tuple[float, float, float]) 
         "versions": package_versions(),
         "git_commit": git_commit(),
         "config_hash": spec.config_hash,
+        "code_sha256": code_sha256(),
         "inputs": input_files(spec.config),
     }
 

@@ -62,3 +62,14 @@ def test_a_run_folder_of_another_identity_is_not_kept(tmp_path):
     assert meta["config_hash"] == p.runs[0].config_hash == meta["summary"]["config_hash"]
     seeded = plan(load_config("point-to-point", FAST), out, seed=7, sweep="d_at", values=[0.2])
     assert finished_rows(seeded) == {}  # same run IDs, another seed
+
+
+def test_a_run_written_by_other_code_is_not_kept(tmp_path, monkeypatch):
+    from cobotgear_cli.study import resume
+
+    out = tmp_path / "x"
+    p = _plan(out)
+    execute(p, workers=1)
+    assert len(finished_rows(p)) == 2  # control
+    monkeypatch.setattr(resume, "code_sha256", lambda: "0" * 64)  # the code changed
+    assert finished_rows(p) == {}
