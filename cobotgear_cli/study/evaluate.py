@@ -133,35 +133,21 @@ def evaluate(
         human_motion(cfg, cfg.human.scenarios()[0], job.seed)
     with output_lock(out):
         check_owner(out, None)
-        df = _evaluate_locked(
-            task,
-            episodes,
-            controllers,
-            out,
-            seed,
-            workers,
-            scheduler,
-            resume,
-            progress,
-            report,
-            jobs,
-        )
-    return df
+        info = {"task": task, "episodes": episodes, "controllers": list(controllers), "seed": seed}
+        return _run_jobs(jobs, out, info, workers, scheduler, resume, progress, report)
 
 
-def _evaluate_locked(
-    task: str,
-    episodes: int,
-    controllers: tuple[str, ...],
+def _run_jobs(
+    jobs: list[Episode],
     out: Path,
-    seed: int,
+    info: dict[str, object],
     workers: int,
     scheduler: str | None,
     resume: bool,
     progress: Callable[[int], None] | None,
     report: bool,
-    jobs: list[Episode],
 ) -> pd.DataFrame:
+    """Simulate the jobs not kept by ``resume`` and write the tables (under the lock)."""
     path = out / "evaluation.csv"
     wanted = {(j.episode, j.controller): episode_hash(j) for j in jobs} if resume else {}
     done = finished_episode_rows(path, wanted) if resume else {}
@@ -173,7 +159,7 @@ def _evaluate_locked(
         return [done[k] for k in sorted(done, key=order.__getitem__) if k in order]
 
     # the baseline is one more job, first, so that it overlaps the episodes
-    items: list[Episode | str] = [task, *todo]
+    items: list[Episode | str] = [jobs[0].task, *todo]
     base = float("nan")
     try:
         for item, row in run_ordered(_job, items, workers, scheduler):
@@ -192,7 +178,7 @@ def _evaluate_locked(
         ) from None
     df = pd.DataFrame(ordered(), columns=EVAL_COLUMNS)
     df["overhead_s"] = df["task_time_s"].astype(float) - base
-    _write_tables(out, df, task, episodes, controllers, seed, base, report)
+    _write_tables(out, df, info, base, report)
     df.attrs["kept"] = kept
     return df
 
@@ -209,14 +195,7 @@ def _job(item: Episode | str) -> dict[str, object] | float:
 
 
 def _write_tables(
-    out: Path,
-    df: pd.DataFrame,
-    task: str,
-    episodes: int,
-    controllers: tuple[str, ...],
-    seed: int,
-    base: float,
-    report: bool,
+    out: Path, df: pd.DataFrame, info: dict[str, object], base: float, report: bool
 ) -> None:
     from cobotgear_cli.report.evaluation import comparison_markdown, draw_evaluation
 
@@ -226,13 +205,7 @@ def _write_tables(
     atomic_write_text(out / "comparison.md", comparison_markdown(cmp))
     write_json(
         out / "evaluation.json",
-        {
-            "task": task,
-            "episodes": episodes,
-            "controllers": list(controllers),
-            "seed": seed,
-            "baseline_task_time_s": base,
-        },
+        {**info, "baseline_task_time_s": base},
     )
     if report:
         draw_evaluation(df, cmp, out)
