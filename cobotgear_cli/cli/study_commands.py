@@ -97,6 +97,9 @@ def evaluate(
         )
     wall = time.perf_counter() - t0
     typer.echo((out / "comparison.md").read_text())
+    stale = df.attrs.get("stale") or []
+    if stale:
+        typer.echo(f"moved {len(stale)} figure(s) it no longer draws to {stale[0].parent.parent}/")
     if resume:
         kept = int(df.attrs.get("kept", 0))
         typer.echo(

@@ -27,7 +27,7 @@ from cobotgear_cli.study.executor import run_ordered
 from cobotgear_cli.study.identity import config_hash
 from cobotgear_cli.study.lock import output_lock
 from cobotgear_cli.study.manifest import write_manifest
-from cobotgear_cli.study.outdir import check_owner
+from cobotgear_cli.study.outdir import check_owner, move_stale, stale_dest, stale_figures
 from cobotgear_cli.study.resume import EVAL_MANIFEST, finished_episode_rows
 from cobotgear_cli.study.road import RunSpec, simulate_baseline, simulate_run
 
@@ -207,5 +207,6 @@ def _write_tables(
         out / "evaluation.json",
         {**info, "baseline_task_time_s": base},
     )
-    if report:
-        draw_evaluation(df, cmp, out)
+    if report:  # figures it no longer draws (another version's) go to DIR/stale/
+        drawn = draw_evaluation(df, cmp, out)
+        df.attrs["stale"] = move_stale(out, stale_figures(out, drawn, ()), stale_dest(out))

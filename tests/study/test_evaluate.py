@@ -12,7 +12,11 @@ CTRLS = ("none", "cobotgear")
 
 
 def test_pairing_every_controller_sees_the_same_human(tmp_path):
+    (tmp_path / "a" / "figures").mkdir(parents=True)
+    (tmp_path / "a" / "figures" / "old_version.png").write_bytes(b"stale")
     df = evaluate("triangle", 2, CTRLS, tmp_path / "a", seed=5, workers=1)
+    assert [p.name for p in df.attrs["stale"]] == ["old_version.png"]  # moved aside
+    assert not (tmp_path / "a" / "figures" / "old_version.png").exists()
     for ep, g in df.groupby("episode"):
         assert g["seed"].nunique() == 1 and set(g["controller"]) == set(CTRLS)
         assert g["seed"].iloc[0] == episode_seed(5, ep)
