@@ -48,7 +48,8 @@ def kept_run_row(run_dir: Path, config_hash: str) -> dict | None:
         return None
     if row.get("config_hash") != config_hash or set(row) != set(SUMMARY_FIELDS):
         return None
-    return {k: row[k] for k in SUMMARY_FIELDS}  # meta.json sorts its keys
+    # meta.json sorts its keys and writes NaN (no value) as null
+    return {k: float("nan") if row[k] is None else row[k] for k in SUMMARY_FIELDS}
 
 
 def finished_summary_rows(out_dir: Path, wanted: Mapping[str, str]) -> dict[str, dict]:

@@ -62,7 +62,8 @@ def _write_files(out: Path, run_dir: Path, spec: RunSpec, res: RunResult, sweep:
         if media.snapshot is not None:
             save_png(out / "figures" / "scene.png", media.snapshot)
     meta = run_meta(spec, sweep, outcome.tcp_offset)
-    write_json(run_dir / "meta.json", {**meta, "summary": res.summary.as_row()})
+    row = {k: None if v != v else v for k, v in res.summary.as_row().items()}  # NaN: null
+    write_json(run_dir / "meta.json", {**meta, "summary": row})
     write_folder_manifest(run_dir, spec.config_hash)
 
 
