@@ -14,12 +14,9 @@ from cobotgear_cli.analysis.metrics import RunSummary
 from cobotgear_cli.config import load_config
 from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.report.figures import draw_all
-<<<<<<< HEAD
 from cobotgear_cli.study.geometry import write_geometry
-=======
 from cobotgear_cli.study.lock import output_lock
 from cobotgear_cli.study.outdir import check_owner
->>>>>>> identity
 from cobotgear_cli.study.runs import ExperimentResult, Plan, execute, finished_rows, plan
 
 
@@ -80,16 +77,16 @@ def run_experiment(
     resume: bool = False,
     on_done: Callable[[RunSummary], None] | None = None,
 ) -> ExperimentRun:
-<<<<<<< HEAD
-    """Execute the plan and draw its figures from the CSVs just written."""
-    result = execute(p, workers=workers, on_done=on_done, resume=resume)
-    geometry = None
-    if p.runs and p.runs[0].config.experiment.checks == "geometry":
-        geometry = write_geometry(p, result.summary)
-    return ExperimentRun(result, tuple(draw_all(p.out_dir)), geometry)
-=======
     """Execute the plan and draw its figures from the CSVs just written (under the
-    folder's lock, so that figures it no longer draws are moved aside)."""
-    result = execute(p, workers=workers, on_done=on_done, resume=resume, draw=draw_all)
-    return ExperimentRun(result, result.figures)
->>>>>>> identity
+    folder's lock, so that figures it no longer draws are moved aside); a geometry suite
+    (``experiment.checks = "geometry"``) also writes its verdicts before the figures."""
+    tables: list[pd.DataFrame] = []
+    suite = bool(p.runs) and p.runs[0].config.experiment.checks == "geometry"
+
+    def draw(out: Path) -> list[Path]:
+        if suite:
+            tables.append(write_geometry(p, pd.read_csv(out / "summary.csv")))
+        return draw_all(out)
+
+    result = execute(p, workers=workers, on_done=on_done, resume=resume, draw=draw)
+    return ExperimentRun(result, result.figures, tables[0] if tables else None)
