@@ -185,11 +185,11 @@ class CobotGearController(SafeController):
         start = v3(wrist)
         return closest_on_segment(start, tcp, hand) if finite(start) else tcp
 
-    def _toward_base(self, tcp: Vec3) -> Vec3:
-        """The reference "toward the robot base" of the c1/c2 rule (eqs. 7 and 10, m)."""
-        if self.params.base_reference == "axis":  # toward the base's vertical axis
-            return (-tcp[0], -tcp[1], 0.0)
-        return (-tcp[0], -tcp[1], -tcp[2])  # toward the base origin, -x_R as printed
+    @staticmethod
+    def _toward_base(tcp: Vec3) -> Vec3:
+        """The reference "toward the robot base" of the c1/c2 rule: -x_R (eqs. 7, 10, m).
+        The horizontal reading (I20) uses its horizontal part, toward the base axis."""
+        return (-tcp[0], -tcp[1], -tcp[2])
 
     def _free_drive(self, d_ro: float, t_s: float) -> ControlOutput:
         """Zero joint speeds; the robot switches to gravity-compensated torque control."""

@@ -17,7 +17,6 @@ TanhForm = Literal["elementwise", "norm"]
 VelocitySource = Literal["measured", "commanded"]
 AngleVelocity = Literal["measured", "commanded", "nominal"]
 CRule = Literal["per_tick", "latched"]
-BaseReference = Literal["origin", "axis"]
 RotationPlane = Literal["printed", "horizontal"]
 RobotPoint = Literal["tcp", "rigid_end"]
 
@@ -93,11 +92,6 @@ class ControllerParams(BaseModel):
         "nominal",
         description="velocity whose angle to n_RO classifies the obstacle: measured v_R, the "
         "last command, or the position controller's nominal v_PC",
-    )
-    base_reference: BaseReference = Field(
-        "axis",
-        description="where 'toward the robot base' points: the base origin (-x_R) or the "
-        "base's vertical axis (-x_R with its z component removed)",
     )
     rotation_plane: RotationPlane = Field(
         "horizontal",

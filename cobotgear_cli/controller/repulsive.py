@@ -90,21 +90,43 @@ def rotational_direction(
     return RotationalTerm(scale(n_b, c), c, False)
 
 
+def horizontal(v: Sequence[float]) -> Vec3:
+    """``v`` with its base-z component removed (its projection on the horizontal plane)."""
+    return (float(v[0]), float(v[1]), 0.0)
+
+
 def horizontal_direction(
-    n_ro: Sequence[float], toward_base: Sequence[float], sense: float | None = None
+    aux: Sequence[float],
+    n_ro: Sequence[float],
+    toward_base: Sequence[float],
+    sense: float | None = None,
 ) -> RotationalTerm:
-    """The ``rotation_plane = "horizontal"`` reading: the unit vector perpendicular to both
-    n_RO and the base z axis (a rotation about the vertical through the obstacle), its sign
-    chosen by the same c rule. Degenerates to the printed fallback when n_RO is vertical.
+    """The ``rotation_plane = "horizontal"`` reading (I20): eqs. (5)-(6) / (8)-(9) and the
+    c rule applied to the horizontal projections of ``aux``, n_RO and ``toward_base``, so
+    that the rotational force lies along the horizontal tangent t = n_RO x z: a rotation
+    about the vertical through the obstacle (with n_RO horizontal, the printed direction).
+
+    The returned ``c`` is the rotation sense about +z (direction = c t / |t|), which is
+    continuous as the TCP moves around the hand; a latched ``sense`` (I21) replaces what
+    the printed equations give. In the head-on case (aux parallel to n_RO) the I4 fallback
+    within the horizontal plane is the tangent signed toward the base. Only a vertical n_RO
+    falls back to the 3-D rule (degenerate).
     """
     n = v3(n_ro)
-    h = cross(n, _BASE_Z)
-    length = norm(h)
+    n_h = horizontal(n)
+    length = norm(n_h)
     if length < 1e-6:
         return RotationalTerm(toward_base_perpendicular(n, toward_base), 1.0, True)
-    h = scale(h, 1.0 / length)
-    c = _sense(h, toward_base, sense)
-    return RotationalTerm(scale(h, c), c, False)
+    n_h = scale(n_h, 1.0 / length)
+    tangent = cross(n_h, _BASE_Z)  # unit: n_h is a horizontal unit vector
+    if sense is None:
+        base_h = horizontal(toward_base)
+        printed = rotational_direction(horizontal(aux), n_h, base_h)
+        along = dot(printed.direction, tangent) if not printed.degenerate else 0.0
+        if along == 0.0:  # head-on: the tangent signed toward the base (I4)
+            along = dot(tangent, base_h)
+        sense = 1.0 if along > 0.0 else -1.0
+    return RotationalTerm(scale(tangent, sense), sense, False)
 
 
 class RepulsiveForce(NamedTuple):
@@ -142,8 +164,8 @@ def repulsive_force(
     inv_r2 = 1.0 / (r * r)
     c1, c2 = senses if senses is not None else (None, None)
     if params.rotation_plane == "horizontal":
-        t2 = horizontal_direction(n_ro, toward_base, c1)
-        t3 = horizontal_direction(n_ro, toward_base, c2)
+        t2 = horizontal_direction(v_dir, n_ro, toward_base, c1)
+        t3 = horizontal_direction(n_rg, n_ro, toward_base, c2)
     else:
         t2 = rotational_direction(v_dir, n_ro, toward_base, c1)
         t3 = rotational_direction(n_rg, n_ro, toward_base, c2)

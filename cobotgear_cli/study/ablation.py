@@ -87,14 +87,6 @@ READINGS: tuple[Reading, ...] = (
         "it and the wrist sweeps through the hand",
     ),
     Reading(
-        "I20b",
-        "'toward the base'",
-        "base axis",
-        "base origin (-x_R)",
-        {"controller.base_reference": "origin"},
-        "",
-    ),
-    Reading(
         "I21",
         "c rule",
         "sense latched per episode",
