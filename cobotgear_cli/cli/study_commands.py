@@ -76,27 +76,37 @@ def evaluate(
         str | None, typer.Option("--scheduler", help="Dask scheduler, tcp://HOST:PORT")
     ] = None,
     resume: ResumeOpt = False,
+    grid: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--grid",
+            help="KEY=V1,V2,...: evaluate every cell of the grid (repeatable: the cartesian "
+            "product); writes grid.csv, figures/pareto.png, recommendation.md",
+        ),
+    ] = None,
 ) -> None:
     """Randomized, paired episodes per controller: collision rates, clearance, overhead."""
     from cobotgear_cli.study.evaluate import evaluate as run_evaluation
+    from cobotgear_cli.study.grid import check_grid, parse_grid, run_grid
 
     names = tuple(c.strip() for c in controllers.split(",") if c.strip())
+    cells = parse_grid(grid) if grid else None
+    if cells:
+        check_grid(task, episodes, names, cells)  # refuse bad cells before the progress bar
     t0 = time.perf_counter()
-    total = episodes * len(names)
+    total = episodes * len(names) * (cells.size if cells else 1)
     with typer.progressbar(length=total, label="episodes", file=sys.stderr, show_eta=True) as bar:
-        df = run_evaluation(
-            task=task,
-            episodes=episodes,
-            controllers=names,
-            out=out,
-            seed=seed,
-            workers=workers,
-            scheduler=scheduler,
-            resume=resume,
-            progress=bar.update,
-        )
+        kwargs = dict(task=task, episodes=episodes, controllers=names, out=out, seed=seed)
+        kwargs |= dict(workers=workers, scheduler=scheduler, resume=resume, progress=bar.update)
+        df = run_grid(grid=cells, **kwargs) if cells else run_evaluation(**kwargs)
     wall = time.perf_counter() - t0
-    typer.echo((out / "comparison.md").read_text())
+    typer.echo((out / ("recommendation.md" if cells else "comparison.md")).read_text())
+    if cells:
+        typer.echo(
+            f"{total} episode runs in {cells.size} cells, table in {out}/grid.csv, "
+            f"{wall:.1f} s ({total / wall:.2f} episodes/s with {workers} workers)"
+        )
+        return
     typer.echo(
         f"{len(df)} rows in {out}/evaluation.csv, {wall:.1f} s "
         f"({len(df) / wall:.2f} episodes/s with {workers} workers)"

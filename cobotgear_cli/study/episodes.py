@@ -38,10 +38,13 @@ class Episode:
     seed: int
     values: tuple[tuple[str, Any], ...]
     worst_case: bool
+    #: a grid cell's fixed overrides (``cobotgear evaluate --grid``), applied after the
+    #: episode's draws; empty for a plain evaluation
+    cell: tuple[tuple[str, Any], ...] = ()
 
     def overrides(self) -> dict[str, Any]:
-        """The episode's overrides plus its controller, as dotted key -> value."""
-        return {**dict(self.values), "controller.kind": self.controller}
+        """The episode's overrides, then its grid cell's, plus its controller."""
+        return {**dict(self.values), **dict(self.cell), "controller.kind": self.controller}
 
 
 def episode_values(task: str, seed: int) -> tuple[tuple[tuple[str, Any], ...], bool]:
@@ -79,13 +82,18 @@ def episode_values(task: str, seed: int) -> tuple[tuple[tuple[str, Any], ...], b
 
 
 def episode_jobs(
-    task: str, episodes: int, controllers: tuple[str, ...], seed: int
+    task: str,
+    episodes: int,
+    controllers: tuple[str, ...],
+    seed: int,
+    cell: tuple[tuple[str, Any], ...] = (),
 ) -> list[Episode]:
-    """Every (episode, controller) job, in (episode, controller) order."""
+    """Every (episode, controller) job, in (episode, controller) order; ``cell`` (a grid
+    cell's overrides) is the same for all of them, so the episodes stay paired across cells."""
     jobs = []
     for i in range(episodes):
         es = episode_seed(seed, i)
         values, worst = episode_values(task, es)
         for c in controllers:
-            jobs.append(Episode(task, i, c, es, values, worst))
+            jobs.append(Episode(task, i, c, es, values, worst, cell))
     return jobs

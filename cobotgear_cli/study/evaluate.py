@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 
@@ -78,14 +79,15 @@ def run_episode(ep: Episode) -> dict[str, object]:
     return row
 
 
-def baseline_time(task: str) -> float:
-    """Task time of ``none`` without the human (the overhead reference)."""
-    cfg = load_config(task, values={"controller.kind": "none"})
+def baseline_time(task: str, cell: tuple[tuple[str, Any], ...] = ()) -> float:
+    """Task time of ``none`` without the human (the overhead reference), with a grid
+    cell's overrides when there is one."""
+    cfg = load_config(task, values={**dict(cell), "controller.kind": "none"})
     spec = RunSpec("baseline", task, cfg.human.scenarios()[0], cfg, 0)
     return simulate_baseline(spec).summary.task_time_s
 
 
-def _check(task: str, episodes: int, controllers: tuple[str, ...]) -> None:
+def check_request(task: str, episodes: int, controllers: tuple[str, ...]) -> None:
     if task not in TASKS:
         raise ConfigError(f"evaluation task {task!r}: choose {' or '.join(TASKS)}")
     bad = [c for c in controllers if c not in CONTROLLER_NAMES]
@@ -108,11 +110,13 @@ def evaluate(
     resume: bool = False,
     progress: Callable[[int], None] | None = None,
     report: bool = True,
+    cell: tuple[tuple[str, Any], ...] = (),
 ) -> pd.DataFrame:
     """Run the paired episodes and write evaluation.csv, comparison.csv/.md and (with
-    ``report``) the figures under ``out``; returns the evaluation table."""
-    _check(task, episodes, controllers)
-    jobs = episode_jobs(task, episodes, controllers, seed)
+    ``report``) the figures under ``out``; returns the evaluation table. ``cell`` (dotted
+    key -> value pairs, one cell of ``--grid``) overrides every episode's config."""
+    check_request(task, episodes, controllers)
+    jobs = episode_jobs(task, episodes, controllers, seed, cell)
     for job in jobs[: len(controllers)]:  # validate the episode configs before writing
         cfg = _episode_config(job)
         human_motion(cfg, cfg.human.scenarios()[0], job.seed)
@@ -125,11 +129,11 @@ def evaluate(
         return [done[k] for k in sorted(done, key=order.__getitem__) if k in order]
 
     # the baseline is one more job, first, so that it overlaps the episodes
-    items: list[Episode | str] = [task, *todo]
+    items: list[Episode | tuple[str, tuple]] = [(task, cell), *todo]
     base = float("nan")
     try:
         for item, row in run_ordered(_job, items, workers, scheduler):
-            if isinstance(item, str):
+            if isinstance(item, tuple):
                 base = row  # type: ignore[assignment]
                 continue
             done[(item.episode, item.controller)] = row  # type: ignore[assignment]
@@ -144,13 +148,14 @@ def evaluate(
         ) from None
     df = pd.DataFrame(ordered(), columns=EVAL_COLUMNS)
     df["overhead_s"] = df["task_time_s"].astype(float) - base
-    _write_tables(out, df, task, episodes, controllers, seed, base, report)
+    meta = {"cell": dict(cell)} if cell else {}
+    _write_tables(out, df, task, episodes, controllers, seed, base, report, meta)
     return df
 
 
-def _job(item: Episode | str) -> dict[str, object] | float:
-    """An episode's row, or (for the task name) the task's baseline time."""
-    return baseline_time(item) if isinstance(item, str) else run_episode(item)
+def _job(item: Episode | tuple[str, tuple]) -> dict[str, object] | float:
+    """An episode's row, or (for a (task, cell) pair) the task's baseline time."""
+    return baseline_time(*item) if isinstance(item, tuple) else run_episode(item)
 
 
 def _write_tables(
@@ -162,6 +167,7 @@ def _write_tables(
     seed: int,
     base: float,
     report: bool,
+    meta: dict[str, Any],
 ) -> None:
     from cobotgear_cli.report.evaluation import comparison_markdown, draw_evaluation
 
@@ -177,6 +183,7 @@ def _write_tables(
             "controllers": list(controllers),
             "seed": seed,
             "baseline_task_time_s": base,
+            **meta,
         },
     )
     if report:

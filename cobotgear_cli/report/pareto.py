@@ -1,0 +1,122 @@
+"""The parameter grid's Pareto figure, its table and the recommendation, from grid.csv
+(the rows of ``study/grid.py``, with ``eligible`` and ``pareto_front``)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from cobotgear_cli.analysis.pareto import MIN_COMPLETED_RATE, rate_columns
+from cobotgear_cli.report.common import plt, save_figure
+
+
+def setting(row: pd.Series, keys: Sequence[str]) -> str:
+    """``controller, d_at=0.1, theta_obs_deg=30``: a row's controller and cell values."""
+    values = ", ".join(f"{k.rsplit('.', 1)[-1]}={row[k]}" for k in keys)
+    return f"{row['controller']}, {values}"
+
+
+def draw_pareto(table: pd.DataFrame, keys: Sequence[str], out: Path) -> list[Path]:
+    """``figures/pareto.png|pdf``: contact rate (Wilson 95 %) against median overhead."""
+    cols = rate_columns(table.columns)
+    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (name, g) in enumerate(table.groupby("controller", sort=False)):
+        x = g["overhead_median_s"].to_numpy(dtype=float)
+        y = g[cols.rate].to_numpy(dtype=float)
+        err = np.vstack([y - g[cols.ci_low].to_numpy(), g[cols.ci_high].to_numpy() - y])
+        ok = g["eligible"].to_numpy(dtype=bool)
+        c = colors[k % len(colors)]
+        ax.errorbar(x[ok], y[ok], yerr=err[:, ok], fmt="o", color=c, capsize=3, label=name)
+        if (~ok).any():
+            ax.errorbar(
+                x[~ok], y[~ok], yerr=err[:, ~ok], fmt="o", mfc="none", color=c, capsize=3, alpha=0.5
+            )
+    front = table[table["pareto_front"]].sort_values("overhead_median_s")
+    if len(front):
+        ax.step(
+            front["overhead_median_s"],
+            front[cols.rate],
+            where="post",
+            color="black",
+            lw=1,
+            ls="--",
+            label="non-dominated front",
+        )
+        ax.scatter(
+            front["overhead_median_s"], front[cols.rate], s=160, facecolors="none", edgecolors="k"
+        )
+        for _, r in front.iterrows():
+            label = ", ".join(f"{r[key]}" for key in keys)
+            ax.annotate(label, (r["overhead_median_s"], r[cols.rate]), fontsize=7,
+                        xytext=(5, 5), textcoords="offset points")  # fmt: skip
+    ax.set_xlabel("median task-time overhead vs none without human (s)")
+    ax.set_ylabel(f"{cols.label} (95 % Wilson CI)")
+    ax.set_ylim(bottom=-0.02)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    n = int(table["episodes"].max()) if len(table) else 0
+    ax.set_title(
+        f"parameter grid over {', '.join(keys)}: {n} paired episodes per point; hollow: "
+        f"completes < {MIN_COMPLETED_RATE:.0%} (not eligible)",
+        fontsize=8,
+    )
+    return save_figure(fig, out / "figures", "pareto")
+
+
+def grid_markdown(table: pd.DataFrame, keys: Sequence[str]) -> str:
+    """The grid table: one row per cell and controller, front rows in bold."""
+    cols = rate_columns(table.columns)
+    head = ["controller", *keys, f"{cols.rate} [95% CI]", "overhead median (s)", "completed"]
+    lines = ["| " + " | ".join([*head, "front"]) + " |", "|" + "---|" * (len(head) + 1)]
+    for _, r in table.iterrows():
+        cells = [
+            str(r["controller"]),
+            *(str(r[k]) for k in keys),
+            f"{r[cols.rate]:.2f} [{r[cols.ci_low]:.2f}, {r[cols.ci_high]:.2f}]",
+            f"{r['overhead_median_s']:.2f}",
+            f"{r['completed_rate']:.2f}",
+        ]
+        lines.append("| " + " | ".join([*cells, "**yes**" if r["pareto_front"] else ""]) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def recommendation_markdown(table: pd.DataFrame, keys: Sequence[str]) -> str:
+    """``recommendation.md``: the non-dominated settings, safest first, and their cost."""
+    cols = rate_columns(table.columns)
+    front = table[table["pareto_front"]].sort_values([cols.rate, "overhead_median_s"])
+    n = int(table["episodes"].max()) if len(table) else 0
+    lines = [
+        "# Recommended settings",
+        "",
+        f"Grid over {', '.join(f'`{k}`' for k in keys)}, {n} paired episodes per cell and "
+        f"controller ({len(table)} settings). A setting is non-dominated when no other is at "
+        f"least as good in both the {cols.label} and the median task-time overhead, and "
+        "better in one; settings that complete fewer than "
+        f"{MIN_COMPLETED_RATE:.0%} of their episodes are left out.",
+        "",
+    ]
+    if front.empty:
+        lines.append("No setting is eligible: none completes enough of its episodes.")
+        return "\n".join(lines) + "\n"
+    cheapest = float(front["overhead_median_s"].min())
+    for _, r in front.iterrows():
+        extra = float(r["overhead_median_s"]) - cheapest
+        lines.append(
+            f"- **{setting(r, keys)}**: {cols.rate} {r[cols.rate]:.3f} "
+            f"[{r[cols.ci_low]:.3f}, {r[cols.ci_high]:.3f}], median overhead "
+            f"{r['overhead_median_s']:.2f} s (+{extra:.2f} s over the fastest non-dominated "
+            f"setting), completed {r['completed_rate']:.0%}, clearance p5 "
+            f"{r['clearance_p5_m'] * 1000:.0f} mm."
+        )
+    lines.append("")
+    if len(front) > 1 and front[cols.ci_low].max() <= front[cols.ci_high].min():
+        lines.append(
+            "The rates' 95 % intervals of these settings overlap: at this episode count they "
+            "are not distinguishable; run more episodes (`--episodes`) before choosing."
+        )
+    lines.append("Dominated settings and every number: `grid.csv`; per cell: `cells/<cell id>/`.")
+    return "\n".join(lines) + "\n"
