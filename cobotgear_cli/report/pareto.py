@@ -49,10 +49,7 @@ def draw_pareto(table: pd.DataFrame, keys: Sequence[str], out: Path) -> list[Pat
         ax.scatter(
             front["overhead_median_s"], front[cols.rate], s=160, facecolors="none", edgecolors="k"
         )
-        for _, r in front.iterrows():
-            label = ", ".join(f"{r[key]}" for key in keys)
-            ax.annotate(label, (r["overhead_median_s"], r[cols.rate]), fontsize=7,
-                        xytext=(5, 5), textcoords="offset points")  # fmt: skip
+        _label_front(ax, front, keys, cols.rate)
     ax.set_xlabel("median task-time overhead vs none without human (s)")
     ax.set_ylabel(f"{cols.label} (95 % Wilson CI)")
     ax.set_ylim(bottom=-0.02)
@@ -65,6 +62,17 @@ def draw_pareto(table: pd.DataFrame, keys: Sequence[str], out: Path) -> list[Pat
         fontsize=8,
     )
     return save_figure(fig, out / "figures", "pareto")
+
+
+def _label_front(ax: plt.Axes, front: pd.DataFrame, keys: Sequence[str], rate: str) -> None:
+    """One label per front point (coinciding points share it: at most three, then a count)."""
+    for (x, y), g in front.groupby(["overhead_median_s", rate], sort=False):
+        names = [
+            f"{r['controller']}: " + "/".join(str(r[k]) for k in keys) for _, r in g.iterrows()
+        ]
+        more = f" +{len(names) - 3} more" if len(names) > 3 else ""
+        ax.annotate("; ".join(names[:3]) + more, (x, y), fontsize=7, xytext=(6, 6),
+                    textcoords="offset points")  # fmt: skip
 
 
 def grid_markdown(table: pd.DataFrame, keys: Sequence[str]) -> str:

@@ -1,0 +1,86 @@
+"""``cobotgear evaluate --grid`` as a user runs it: a tiny grid end to end, and refusals."""
+
+import json
+
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from cobotgear_cli.cli import app
+
+runner = CliRunner()
+GRID = ["--task", "triangle", "--episodes", "2", "--controllers", "none,cobotgear"]
+
+
+def test_tiny_grid_end_to_end_and_resume(tmp_path):
+    out = tmp_path / "g"
+    args = ["evaluate", *GRID, "--workers", "1", "--out", str(out)]
+    r = runner.invoke(app, [*args, "--grid", "controller.d_at=0.15,0.3"])
+    assert r.exit_code == 0, r.output
+    assert "Recommended settings" in r.output
+    assert "8 episode runs in 2 cells" in r.output  # 2 cells x 2 controllers x 2 episodes
+    grid = pd.read_csv(out / "grid.csv")
+    cells = sorted(p.name for p in (out / "cells").iterdir())
+    assert cells == ["c0_d_at=0.15", "c1_d_at=0.3"]
+    cmp = pd.read_csv(out / "cells" / cells[0] / "comparison.csv")
+    assert list(grid.columns) == [
+        "cell",
+        "controller.d_at",
+        *cmp.columns,
+        "eligible",
+        "pareto_front",
+    ]
+    assert len(grid) == 4 and grid["controller.d_at"].tolist() == [0.15, 0.15, 0.3, 0.3]
+    ev = [pd.read_csv(out / "cells" / c / "evaluation.csv") for c in cells]
+    assert all(len(e) == 4 for e in ev)
+    assert ev[0]["seed"].tolist() == ev[1]["seed"].tolist()  # the cells are paired
+    meta = json.loads((out / "cells" / cells[1] / "evaluation.json").read_text())
+    assert meta["cell"] == {"controller.d_at": 0.3}
+    # the override reaches the simulation: `none` ignores d_AT (same rows in both cells),
+    # cobotgear's avoidance zone grows with it, so it spends at least as long avoiding
+    cols = ["collisions", "min_clearance_m", "task_time_s", "path_length_m"]
+    none = [e[e["controller"] == "none"][cols].reset_index(drop=True) for e in ev]
+    pd.testing.assert_frame_equal(none[0], none[1])
+    avoid = [
+        (e[e["controller"] == "cobotgear"][["time_avoid_type1_s", "time_avoid_type2_s"]])
+        .sum()
+        .sum()
+        for e in ev
+    ]
+    assert avoid[1] > avoid[0]
+    for ext in ("png", "pdf"):
+        assert (out / "figures" / f"pareto.{ext}").stat().st_size > 1000
+    rec = (out / "recommendation.md").read_text()
+    assert rec.count("- **") == int(grid["pareto_front"].sum()) >= 1
+    before = (out / "grid.csv").read_bytes()
+    r = runner.invoke(app, [*args, "--resume", "--grid", "controller.d_at=0.15,0.3"])
+    assert r.exit_code == 0, r.output
+    assert (out / "grid.csv").read_bytes() == before
+
+
+@pytest.mark.parametrize(
+    "grid,needle",
+    [
+        (["controller.d_att=0.15,0.3"], "did you mean 'controller.d_at'"),
+        (["controller.d_at="], "--grid controller.d_at: empty value"),
+        (["controller.d_at=0.15,abc"], "controller.d_at"),
+        (["controller.d_at=0.15,[0.2"], "not a TOML value"),
+        (
+            [
+                f"controller.{k}={','.join(str(0.2 + i / 1000) for i in range(22))}"
+                for k in ("d_at", "d_dct", "v_max")
+            ],
+            "22 x 22 x 22 = 10648 cells, more than the 10000 allowed",
+        ),
+    ],
+)
+def test_bad_grid_exit_2_one_line_nothing_written(tmp_path, grid, needle):
+    out = tmp_path / "bad"
+    args = ["evaluate", *GRID, "--out", str(out)]
+    for item in grid:
+        args += ["--grid", item]
+    r = runner.invoke(app, args)
+    assert r.exit_code == 2, r.output
+    assert needle in r.output and "Traceback" not in r.output
+    assert len([ln for ln in r.output.strip().splitlines() if ln.strip()]) == 1
+    assert not out.exists()
