@@ -121,10 +121,14 @@ def recommendation_markdown(table: pd.DataFrame, keys: Sequence[str]) -> str:
             f"{r['clearance_p5_m'] * 1000:.0f} mm."
         )
     lines.append("")
-    if len(front) > 1 and front[cols.ci_low].max() <= front[cols.ci_high].min():
+    safest = front.iloc[0]
+    eligible = table[table["eligible"]]
+    overlap = int((eligible[cols.ci_low] <= safest[cols.ci_high]).sum()) - 1
+    if overlap > 0:
         lines.append(
-            "The rates' 95 % intervals of these settings overlap: at this episode count they "
-            "are not distinguishable; run more episodes (`--episodes`) before choosing."
+            f"{overlap} of the other {len(eligible) - 1} eligible settings have a 95 % interval "
+            f"that overlaps the safest one's: at this episode count their rates are not "
+            "distinguishable; run more episodes (`--episodes`) before choosing on the rate."
         )
     lines.append("Dominated settings and every number: `grid.csv`; per cell: `cells/<cell id>/`.")
     return "\n".join(lines) + "\n"

@@ -29,6 +29,8 @@ class ReportParts:
     eval_md: str = ""
     eval_episodes: int = 0
     fault_md: str = ""
+    grid_md: str = ""
+    grid_episodes: int = 0
 
 
 def gains_text(c: ControllerParams) -> str:
@@ -85,6 +87,23 @@ interval; overhead: task time against `none` without the human. A small run, siz
 {md}"""
 
 
+def _grid(md: str, episodes: int) -> str:
+    return f"""
+## Parameter map (`cobotgear evaluate --grid`): d_AT x theta_OBS
+
+The same {episodes} paired triangle episodes (the evaluation's distribution) in every cell
+of `--grid controller.d_at=0.15,0.2,0.3 --grid controller.theta_obs_deg=35,50`, for
+`cobotgear` and `cobotgear-velocity`. Each point: the contact rate (robot-moving contacts
+when the evaluation records them, else any contact) with its 95 % Wilson interval against
+the median task-time overhead; circled points are non-dominated (the front). At this
+episode count the intervals are wide; `grid/recommendation.md` says which settings are on
+the front and what each costs, `grid/grid.csv` has every comparison column.
+
+![Pareto](grid/figures/pareto.png)
+
+{md}"""
+
+
 def _faults(md: str) -> str:
     return f"""
 ## Fault matrix (`cobotgear faults`): tracking faults on the triangle task
@@ -113,6 +132,8 @@ def results_readme(r: ReportParts) -> str:
 """
     if r.eval_md:
         section += _evaluation(r.eval_md, r.eval_episodes)
+    if r.grid_md:
+        section += _grid(r.grid_md, r.grid_episodes)
     if r.fault_md:
         section += _faults(r.fault_md)
     return f"""# Results

@@ -104,6 +104,8 @@ def _slug(value: Any) -> str:
     """A value as text that is safe in a directory name."""
     if isinstance(value, list):
         return "_".join(_slug(v) for v in value)
+    if isinstance(value, float):
+        return f"{value:g}"  # 35.0 -> 35; the cell's index keeps the ids unique
     return re.sub(r"[^A-Za-z0-9.+-]", "-", str(value).lower())
 
 

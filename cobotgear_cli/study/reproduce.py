@@ -8,6 +8,8 @@ Writes under OUT (default ``results/``):
   of the start-goal segment, so that the claims are not checked on one point only;
 - ``triangle/``, ``pick-and-place/``, ``faults/``, ``evaluation/``: the human-in-the-loop
   tasks, the fault matrix and a small evaluation;
+- ``grid/``: a small parameter grid over d_AT and theta_OBS (``evaluate --grid``) with its
+  Pareto figure and recommendation;
 - ``claims.csv``, ``task_claims.csv`` and ``README.md``: the claims as measured.
 """
 
@@ -28,6 +30,7 @@ from cobotgear_cli.controller.registry import CONTROLLER_NAMES
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, git_commit
 from cobotgear_cli.report.evaluation import comparison_markdown
 from cobotgear_cli.report.figures import draw_all
+from cobotgear_cli.report.pareto import grid_markdown
 from cobotgear_cli.report.readme import (
     ReportParts,
     claims_block,
@@ -45,11 +48,18 @@ from cobotgear_cli.report.tables import (
 from cobotgear_cli.study.calibration.placements import placement_family
 from cobotgear_cli.study.evaluate import evaluate
 from cobotgear_cli.study.faults import run_faults
+from cobotgear_cli.study.grid import Grid, run_grid
 from cobotgear_cli.study.runs import Plan, execute, plan
 
 PAPER_TYPE1 = {"in_path"}
 #: Episodes per controller of the small evaluation in ``make reproduce-figures``.
 EVAL_EPISODES = 10
+#: The parameter grid of ``make reproduce-figures``: d_AT around the paper's 0.2 m (its
+#: 0.1 m is not allowed with the triangle's d_ACT = 0.1 m, which d_AT must exceed) and
+#: theta_OBS at the ends of the paper's 35-50 deg sweep; small, to keep reproduce short.
+GRID = Grid(("controller.d_at", "controller.theta_obs_deg"), ((0.15, 0.2, 0.3), (35.0, 50.0)))
+GRID_CONTROLLERS = ("cobotgear", "cobotgear-velocity")
+GRID_EPISODES = 10
 TASKS = ("triangle", "pick-and-place")
 
 Progress = Callable[[str, int, int], None]
@@ -104,6 +114,21 @@ def _section3(out: Path, workers: int, progress: Progress | None):
     return cfg, check_all(theta, dat, type1, paper)
 
 
+def _grid(out: Path, workers: int, progress: Progress | None) -> pd.DataFrame:
+    total = GRID.size * len(GRID_CONTROLLERS) * GRID_EPISODES
+    done = 0
+
+    def tick(n: int) -> None:
+        nonlocal done
+        done += n
+        if progress:
+            progress("grid", done, total)
+
+    return run_grid(
+        "triangle", GRID_EPISODES, GRID_CONTROLLERS, GRID, out, workers=workers, progress=tick
+    )
+
+
 def run_reproduce(
     out: Path,
     workers: int,
@@ -116,7 +141,7 @@ def run_reproduce(
     summaries = {
         name: _run(name, plan(load_config(name), out / name), workers, progress) for name in tasks
     }
-    fault_md = eval_md = ""
+    fault_md = eval_md = grid_md = ""
     if "triangle" in tasks:
         if progress:
             progress("faults", 0, 1)
@@ -127,6 +152,7 @@ def run_reproduce(
             "triangle", EVAL_EPISODES, CONTROLLER_NAMES, out / "evaluation", seed=0, workers=workers
         )
         eval_md = comparison_markdown(comparison(df_eval))
+        grid_md = grid_markdown(_grid(out / "grid", workers, progress), GRID.keys)
     for d in ("sweep-theta_obs", "sweep-d_at", *tasks):
         draw_all(out / d)
     t_claims = [
@@ -151,6 +177,8 @@ def run_reproduce(
         eval_md=eval_md,
         eval_episodes=EVAL_EPISODES,
         fault_md=fault_md,
+        grid_md=grid_md,
+        grid_episodes=GRID_EPISODES,
     )
     atomic_write_text(out / "README.md", results_readme(parts))
     update_block(readme or Path("README.md"), claims_block(parts))

@@ -31,7 +31,9 @@ def test_recommendation_lists_the_front_safest_first_and_its_cost():
     assert md.index("**cobotgear, d_at=0.15**") < md.index("**none, d_at=0.15**")
     assert "+1.50 s over the fastest" in md
     assert "d_at=0.3" not in md  # dominated by cobotgear at 0.15
-    assert "not distinguishable" in md  # the intervals overlap
+    assert "2 of the other 2 eligible settings" in md  # their intervals overlap the safest's
+    apart = _table().assign(collision_ci_low=[0.5, 0.0, 0.45], collision_ci_high=[0.6, 0.2, 0.5])
+    assert "not distinguishable" not in recommendation_markdown(mark_front(apart), KEYS)
 
 
 def test_grid_table_marks_the_front_and_figure_is_written(tmp_path):

@@ -23,6 +23,7 @@ def test_cartesian_product_last_key_fastest_and_readable_ids():
     ]
     assert dict(cells[3].values) == {"controller.d_at": 0.3, "controller.theta_obs_deg": 35}
     assert cells[0].cell_id == "c0_d_at=0.15__theta_obs_deg=35"
+    assert parse_grid(["controller.theta_obs_deg=35.0"]).cells()[0].cell_id == "c0_theta_obs_deg=35"
     assert len({c.cell_id for c in cells}) == 6
     assert all("/" not in c.cell_id and " " not in c.cell_id for c in cells)
 
