@@ -12,6 +12,10 @@ from cobotgear_cli.report.xy_paths import draw_xy_paths
 
 def draw_all(results_dir: Path) -> list[Path]:
     """Every figure of a run, sweep or task directory, from its CSVs alone."""
+    if (results_dir / "grid.csv").is_file():
+        from cobotgear_cli.report.pareto import redraw_grid
+
+        return redraw_grid(results_dir)
     summary = (
         read_csv(results_dir / "summary.csv", SUMMARY_COLUMNS) if results_dir.is_dir() else None
     )

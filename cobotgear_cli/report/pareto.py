@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -10,7 +11,10 @@ import numpy as np
 import pandas as pd
 
 from cobotgear_cli.analysis.pareto import MIN_COMPLETED_RATE, rate_columns
-from cobotgear_cli.report.common import plt, save_figure
+from cobotgear_cli.errors import InputFileError
+from cobotgear_cli.report.common import plt, read_csv, save_figure
+
+GRID_COLUMNS = ("controller", "episodes", "overhead_median_s", "completed_rate", "pareto_front")
 
 
 def setting(row: pd.Series, keys: Sequence[str]) -> str:
@@ -132,3 +136,14 @@ def recommendation_markdown(table: pd.DataFrame, keys: Sequence[str]) -> str:
         )
     lines.append("Dominated settings and every number: `grid.csv`; per cell: `cells/<cell id>/`.")
     return "\n".join(lines) + "\n"
+
+
+def redraw_grid(grid_dir: Path) -> list[Path]:
+    """``figures/pareto.png|pdf`` of a grid directory from its grid.csv and grid.json."""
+    meta_path = grid_dir / "grid.json"
+    try:
+        keys = tuple(json.loads(meta_path.read_text(encoding="utf-8"))["grid"])
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise InputFileError(f"{meta_path}: not a grid description ({exc})") from None
+    table = read_csv(grid_dir / "grid.csv", (*GRID_COLUMNS, "eligible", *keys))
+    return draw_pareto(table, keys, grid_dir)

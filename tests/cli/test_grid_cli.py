@@ -50,6 +50,16 @@ def test_tiny_grid_end_to_end_and_resume(tmp_path):
     assert avoid[1] > avoid[0]
     for ext in ("png", "pdf"):
         assert (out / "figures" / f"pareto.{ext}").stat().st_size > 1000
+    png = (out / "figures" / "pareto.png").read_bytes()
+    (out / "figures" / "pareto.png").unlink()
+    r = runner.invoke(app, ["figures", str(out)])
+    assert r.exit_code == 0, r.output
+    assert (out / "figures" / "pareto.png").read_bytes() == png  # redrawn from grid.csv alone
+    meta = (out / "grid.json").read_text()
+    (out / "grid.json").write_text("{")
+    r = runner.invoke(app, ["figures", str(out)])
+    assert r.exit_code == 2 and "grid.json: not a grid description" in r.output
+    (out / "grid.json").write_text(meta)
     rec = (out / "recommendation.md").read_text()
     assert rec.count("- **") == int(grid["pareto_front"].sum()) >= 1
     before = (out / "grid.csv").read_bytes()
