@@ -10,7 +10,7 @@ finished rows.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
@@ -99,6 +99,30 @@ def check_request(task: str, episodes: int, controllers: tuple[str, ...]) -> Non
         raise ConfigError("evaluation episodes: must be at least 1")
 
 
+#: One evaluation of a batch: its output directory and its grid cell's overrides.
+Cell = tuple[Path, tuple[tuple[str, Any], ...]]
+
+
+class _CellRows:
+    """The rows of one evaluation as they arrive, kept in (episode, controller) order and
+    rewritten to its evaluation.csv after each one."""
+
+    def __init__(self, out: Path, jobs: list[Episode], resume: bool) -> None:
+        self.path = out / "evaluation.csv"
+        self.done = finished_episode_rows(self.path) if resume else {}
+        self.order = {(j.episode, j.controller): k for k, j in enumerate(jobs)}
+        self.todo = [j for j in jobs if (j.episode, j.controller) not in self.done]
+        self.base = float("nan")
+
+    def add(self, job: Episode, row: dict) -> None:
+        self.done[(job.episode, job.controller)] = row
+        atomic_write_csv(self.path, self.frame())
+
+    def frame(self) -> pd.DataFrame:
+        keys = sorted((k for k in self.done if k in self.order), key=self.order.__getitem__)
+        return pd.DataFrame([self.done[k] for k in keys], columns=EVAL_COLUMNS)
+
+
 def evaluate(
     task: str,
     episodes: int,
@@ -115,42 +139,63 @@ def evaluate(
     """Run the paired episodes and write evaluation.csv, comparison.csv/.md and (with
     ``report``) the figures under ``out``; returns the evaluation table. ``cell`` (dotted
     key -> value pairs, one cell of ``--grid``) overrides every episode's config."""
+    batch = [(out, cell)]
+    return evaluate_cells(
+        task, episodes, controllers, batch, seed, workers, scheduler, resume, progress, report
+    )[0]
+
+
+def evaluate_cells(
+    task: str,
+    episodes: int,
+    controllers: tuple[str, ...],
+    cells: Sequence[Cell],
+    seed: int = 0,
+    workers: int = 1,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: Callable[[int], None] | None = None,
+    report: bool = True,
+) -> list[pd.DataFrame]:
+    """:func:`evaluate` for several cells (``--grid``) in one batch of jobs, so that the
+    workers stay busy across cells; one evaluation table per cell, in order."""
     check_request(task, episodes, controllers)
-    jobs = episode_jobs(task, episodes, controllers, seed, cell)
-    for job in jobs[: len(controllers)]:  # validate the episode configs before writing
-        cfg = _episode_config(job)
-        human_motion(cfg, cfg.human.scenarios()[0], job.seed)
-    path = out / "evaluation.csv"
-    done = finished_episode_rows(path) if resume else {}
-    todo = [j for j in jobs if (j.episode, j.controller) not in done]
-    order = {(j.episode, j.controller): k for k, j in enumerate(jobs)}
-
-    def ordered() -> list[dict]:
-        return [done[k] for k in sorted(done, key=order.__getitem__) if k in order]
-
-    # the baseline is one more job, first, so that it overlaps the episodes
-    items: list[Episode | tuple[str, tuple]] = [(task, cell), *todo]
-    base = float("nan")
+    runs: list[_CellRows] = []
+    items: list[Episode | tuple[str, tuple]] = []
+    owner: list[int] = []
+    for k, (out, cell) in enumerate(cells):
+        jobs = episode_jobs(task, episodes, controllers, seed, cell)
+        for job in jobs[: len(controllers)]:  # validate the episode configs before writing
+            cfg = _episode_config(job)
+            human_motion(cfg, cfg.human.scenarios()[0], job.seed)
+        runs.append(_CellRows(out, jobs, resume))
+        # the baseline is one more job, first, so that it overlaps the episodes
+        items += [(task, cell), *runs[-1].todo]
+        owner += [k] * (1 + len(runs[-1].todo))
     try:
-        for item, row in run_ordered(_job, items, workers, scheduler):
+        for i, (item, row) in enumerate(run_ordered(_job, items, workers, scheduler)):
+            run = runs[owner[i]]
             if isinstance(item, tuple):
-                base = row  # type: ignore[assignment]
+                run.base = row  # type: ignore[assignment]
                 continue
-            done[(item.episode, item.controller)] = row  # type: ignore[assignment]
-            atomic_write_csv(path, pd.DataFrame(ordered(), columns=EVAL_COLUMNS))
+            run.add(item, row)  # type: ignore[arg-type]
             if progress:
                 progress(1)
     except (KeyboardInterrupt, BrokenProcessPool):
+        where = runs[0].path if len(runs) == 1 else runs[0].path.parent.parent
         raise Interrupted(
-            f"interrupted: the finished rows are in {path}",
-            len(done),
-            len(jobs),
+            f"interrupted: the finished rows are in {where}",
+            sum(len(r.done) for r in runs),
+            sum(len(r.order) for r in runs),
         ) from None
-    df = pd.DataFrame(ordered(), columns=EVAL_COLUMNS)
-    df["overhead_s"] = df["task_time_s"].astype(float) - base
-    meta = {"cell": dict(cell)} if cell else {}
-    _write_tables(out, df, task, episodes, controllers, seed, base, report, meta)
-    return df
+    frames = []
+    for run, (out, cell) in zip(runs, cells, strict=True):
+        df = run.frame()
+        df["overhead_s"] = df["task_time_s"].astype(float) - run.base
+        meta = {"cell": dict(cell)} if cell else {}
+        _write_tables(out, df, task, episodes, controllers, seed, run.base, report, meta)
+        frames.append(df)
+    return frames
 
 
 def _job(item: Episode | tuple[str, tuple]) -> dict[str, object] | float:

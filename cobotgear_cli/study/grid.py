@@ -34,7 +34,7 @@ from cobotgear_cli.config import ExperimentConfig, load_config
 from cobotgear_cli.config.loading import parse_set, with_values
 from cobotgear_cli.errors import ConfigError, Interrupted
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_json
-from cobotgear_cli.study.evaluate import check_request, evaluate
+from cobotgear_cli.study.evaluate import check_request, evaluate_cells
 
 #: The largest grid accepted (cells, before the controllers and episodes multiply it).
 MAX_CELLS = 10_000
@@ -201,28 +201,17 @@ def run_grid(
 
     check_grid(task, episodes, controllers, grid)
     cells = grid.cells()
+    batch = [(out / "cells" / c.cell_id, c.values) for c in cells]
+    try:
+        frames = evaluate_cells(
+            task, episodes, controllers, batch, seed, workers, scheduler, resume, progress, False
+        )
+    except Interrupted as exc:
+        raise Interrupted(
+            f"interrupted: the finished cells and rows are in {out}/cells", exc.finished, exc.total
+        ) from None
     rows = []
-    for cell in cells:
-        try:
-            df = evaluate(
-                task,
-                episodes,
-                controllers,
-                out / "cells" / cell.cell_id,
-                seed=seed,
-                workers=workers,
-                scheduler=scheduler,
-                resume=resume,
-                progress=progress,
-                report=False,
-                cell=cell.values,
-            )
-        except Interrupted as exc:
-            raise Interrupted(
-                f"interrupted in cell {cell.cell_id}: finished cells and rows are in {out}/cells",
-                exc.finished,
-                exc.total,
-            ) from None
+    for cell, df in zip(cells, frames, strict=True):
         cmp = comparison(df)
         cmp.insert(0, "cell", cell.cell_id)
         for k, (key, value) in enumerate(cell.values):
