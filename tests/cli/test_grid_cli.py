@@ -62,10 +62,16 @@ def test_tiny_grid_end_to_end_and_resume(tmp_path):
     (out / "grid.json").write_text(meta)
     rec = (out / "recommendation.md").read_text()
     assert rec.count("- **") == int(grid["pareto_front"].sum()) >= 1
-    before = (out / "grid.csv").read_bytes()
-    r = runner.invoke(app, [*args, "--resume", "--grid", "controller.d_at=0.15,0.3"])
+    # interrupted: one row left in the first cell, nothing in the second; resume on two
+    # workers gives the same files (the batch keeps each cell's rows in order)
+    before = {p: p.read_bytes() for p in [out / "grid.csv", *(out / "cells").glob("*/*.csv")]}
+    first = out / "cells" / cells[0] / "evaluation.csv"
+    pd.read_csv(first).iloc[:1].to_csv(first, index=False)
+    (out / "cells" / cells[1] / "evaluation.csv").unlink()
+    resume = ["--resume", "--workers", "2", "--grid", "controller.d_at=0.15,0.3"]
+    r = runner.invoke(app, [*args[:-4], "--out", str(out), *resume])
     assert r.exit_code == 0, r.output
-    assert (out / "grid.csv").read_bytes() == before
+    assert {p: p.read_bytes() for p in before} == before
 
 
 @pytest.mark.parametrize(
