@@ -1,0 +1,18 @@
+"""results/README.md gets the grid's section (figure and table) only when a grid ran."""
+
+from pathlib import Path
+
+from cobotgear_cli.report.readme import ReportParts, results_readme
+
+
+def _parts(**kw):
+    return ReportParts(
+        out=Path("results"), wall_s=1.0, commit="abc", gains="g", claims_md="c", **kw
+    )
+
+
+def test_grid_section_with_figure_and_table():
+    text = results_readme(_parts(grid_md="| controller |\n", grid_episodes=10))
+    assert "## Parameter map" in text and "grid/figures/pareto.png" in text
+    assert "| controller |" in text and "The same 10 paired triangle episodes" in text
+    assert "Parameter map" not in results_readme(_parts())  # no grid, no section
