@@ -14,6 +14,8 @@ from cobotgear_cli.analysis.pareto import MIN_COMPLETED_RATE, rate_columns
 from cobotgear_cli.errors import InputFileError
 from cobotgear_cli.report.common import plt, read_csv, save_figure
 
+#: One marker per controller (coinciding points of two controllers stay visible).
+MARKERS = ("o", "s", "^", "D", "v", "P", "X")
 GRID_COLUMNS = ("controller", "episodes", "overhead_median_s", "completed_rate", "pareto_front")
 
 
@@ -33,11 +35,11 @@ def draw_pareto(table: pd.DataFrame, keys: Sequence[str], out: Path) -> list[Pat
         y = g[cols.rate].to_numpy(dtype=float)
         err = np.vstack([y - g[cols.ci_low].to_numpy(), g[cols.ci_high].to_numpy() - y])
         ok = g["eligible"].to_numpy(dtype=bool)
-        c = colors[k % len(colors)]
-        ax.errorbar(x[ok], y[ok], yerr=err[:, ok], fmt="o", color=c, capsize=3, label=name)
+        c, m = colors[k % len(colors)], MARKERS[k % len(MARKERS)]
+        ax.errorbar(x[ok], y[ok], yerr=err[:, ok], fmt=m, ms=9 - k, color=c, capsize=3, label=name)
         if (~ok).any():
             ax.errorbar(
-                x[~ok], y[~ok], yerr=err[:, ~ok], fmt="o", mfc="none", color=c, capsize=3, alpha=0.5
+                x[~ok], y[~ok], yerr=err[:, ~ok], fmt=m, mfc="none", color=c, capsize=3, alpha=0.5
             )
     front = table[table["pareto_front"]].sort_values("overhead_median_s")
     if len(front):
