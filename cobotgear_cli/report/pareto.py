@@ -19,9 +19,14 @@ MARKERS = ("o", "s", "^", "D", "v", "P", "X")
 GRID_COLUMNS = ("controller", "episodes", "overhead_median_s", "completed_rate", "pareto_front")
 
 
+def value_text(value: object) -> str:
+    """A grid value as text: floats without a trailing ``.0`` (35.0 -> 35)."""
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
 def setting(row: pd.Series, keys: Sequence[str]) -> str:
     """``controller, d_at=0.1, theta_obs_deg=30``: a row's controller and cell values."""
-    values = ", ".join(f"{k.rsplit('.', 1)[-1]}={row[k]}" for k in keys)
+    values = ", ".join(f"{k.rsplit('.', 1)[-1]}={value_text(row[k])}" for k in keys)
     return f"{row['controller']}, {values}"
 
 
@@ -74,7 +79,8 @@ def _label_front(ax: plt.Axes, front: pd.DataFrame, keys: Sequence[str], rate: s
     """One label per front point (coinciding points share it: at most three, then a count)."""
     for (x, y), g in front.groupby(["overhead_median_s", rate], sort=False):
         names = [
-            f"{r['controller']}: " + "/".join(str(r[k]) for k in keys) for _, r in g.iterrows()
+            f"{r['controller']}: " + "/".join(value_text(r[k]) for k in keys)
+            for _, r in g.iterrows()
         ]
         more = f" +{len(names) - 3} more" if len(names) > 3 else ""
         ax.annotate("; ".join(names[:3]) + more, (x, y), fontsize=7, xytext=(6, 6),
@@ -89,7 +95,7 @@ def grid_markdown(table: pd.DataFrame, keys: Sequence[str]) -> str:
     for _, r in table.iterrows():
         cells = [
             str(r["controller"]),
-            *(str(r[k]) for k in keys),
+            *(value_text(r[k]) for k in keys),
             f"{r[cols.rate]:.2f} [{r[cols.ci_low]:.2f}, {r[cols.ci_high]:.2f}]",
             f"{r['overhead_median_s']:.2f}",
             f"{r['completed_rate']:.2f}",
@@ -136,6 +142,7 @@ def recommendation_markdown(table: pd.DataFrame, keys: Sequence[str]) -> str:
             f"that overlaps the safest one's: at this episode count their rates are not "
             "distinguishable; run more episodes (`--episodes`) before choosing on the rate."
         )
+        lines.append("")
     lines.append("Dominated settings and every number: `grid.csv`; per cell: `cells/<cell id>/`.")
     return "\n".join(lines) + "\n"
 
