@@ -100,7 +100,7 @@ def check_request(task: str, episodes: int, controllers: tuple[str, ...]) -> Non
 
 
 #: One evaluation of a batch: its output directory and its grid cell's overrides.
-Cell = tuple[Path, tuple[tuple[str, Any], ...]]
+CellTarget = tuple[Path, tuple[tuple[str, Any], ...]]
 
 
 class _CellRows:
@@ -149,7 +149,7 @@ def evaluate_cells(
     task: str,
     episodes: int,
     controllers: tuple[str, ...],
-    cells: Sequence[Cell],
+    cells: Sequence[CellTarget],
     seed: int = 0,
     workers: int = 1,
     scheduler: str | None = None,
