@@ -10,6 +10,8 @@ Writes under OUT (default ``results/``):
   tasks, the fault matrix and a small evaluation;
 - ``geometries/``: the geometry suite; ``ablation/``: each reading back to the printed
   paper (``cobotgear ablate``);
+- ``grid/``: a small parameter grid over d_AT and theta_OBS (``evaluate --grid``) with its
+  Pareto figure and recommendation;
 - ``claims.csv``, ``task_claims.csv`` and ``README.md``: the claims as measured.
 """
 
@@ -18,6 +20,8 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
+
+import pandas as pd
 
 from cobotgear_cli.analysis.claims import ClaimResult
 from cobotgear_cli.analysis.comparison import comparison
@@ -29,6 +33,7 @@ from cobotgear_cli.report.ablation import ablation_markdown
 from cobotgear_cli.report.evaluation import comparison_markdown
 from cobotgear_cli.report.figures import draw_all
 from cobotgear_cli.report.geometry import geometry_markdown
+from cobotgear_cli.report.pareto import grid_markdown
 from cobotgear_cli.report.readme import (
     ReportParts,
     claims_block,
@@ -47,11 +52,18 @@ from cobotgear_cli.study.ablation import run_ablation
 from cobotgear_cli.study.evaluate import evaluate
 from cobotgear_cli.study.faults import run_faults
 from cobotgear_cli.study.geometry import write_geometry
+from cobotgear_cli.study.grid import Grid, run_grid
 from cobotgear_cli.study.runs import plan
 from cobotgear_cli.study.section3 import TASKS, Progress, run_plan, section3_claims
 
 #: Episodes per controller of the small evaluation in ``make reproduce-figures``.
 EVAL_EPISODES = 10
+#: The parameter grid of ``make reproduce-figures``: d_AT around the paper's 0.2 m (its
+#: 0.1 m is not allowed with the triangle's d_ACT = 0.1 m, which d_AT must exceed) and
+#: theta_OBS at the ends of the paper's 35-50 deg sweep; small, to keep reproduce short.
+GRID = Grid(("controller.d_at", "controller.theta_obs_deg"), ((0.15, 0.2, 0.3), (35.0, 50.0)))
+GRID_CONTROLLERS = ("cobotgear", "cobotgear-velocity")
+GRID_EPISODES = 10
 
 
 @dataclass(frozen=True, slots=True)
@@ -74,6 +86,21 @@ def _geometries(out: Path, workers: int, progress: Progress | None) -> str:
     return geometry_markdown(table)
 
 
+def _grid(out: Path, workers: int, progress: Progress | None) -> pd.DataFrame:
+    total = GRID.size * len(GRID_CONTROLLERS) * GRID_EPISODES
+    done = 0
+
+    def tick(n: int) -> None:
+        nonlocal done
+        done += n
+        if progress:
+            progress("grid", done, total)
+
+    return run_grid(
+        "triangle", GRID_EPISODES, GRID_CONTROLLERS, GRID, out, workers=workers, progress=tick
+    )
+
+
 def run_reproduce(
     out: Path,
     workers: int,
@@ -88,7 +115,7 @@ def run_reproduce(
         name: run_plan(name, plan(load_config(name), out / name), workers, progress)
         for name in tasks
     }
-    fault_md = eval_md = ""
+    fault_md = eval_md = grid_md = ""
     if "triangle" in tasks:
         if progress:
             progress("faults", 0, 1)
@@ -99,6 +126,7 @@ def run_reproduce(
             "triangle", EVAL_EPISODES, CONTROLLER_NAMES, out / "evaluation", seed=0, workers=workers
         )
         eval_md = comparison_markdown(comparison(df_eval))
+        grid_md = grid_markdown(_grid(out / "grid", workers, progress), GRID.keys)
     for d in ("sweep-theta_obs", "sweep-d_at", *tasks):
         draw_all(out / d)
     geometry_md = _geometries(out, workers, progress)
@@ -129,6 +157,8 @@ def run_reproduce(
         fault_md=fault_md,
         geometry_md=geometry_md,
         ablation_md=ablation_md,
+        grid_md=grid_md,
+        grid_episodes=GRID_EPISODES,
     )
     atomic_write_text(out / "README.md", results_readme(parts))
     update_block(readme or Path("README.md"), claims_block(parts))
