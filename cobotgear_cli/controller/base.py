@@ -116,6 +116,12 @@ class SafeController(ABC):
         self._last_dq = np.zeros(6)
         self._last_t = t_s
 
+    def record_command(self, dq_radps: np.ndarray, t_s: float) -> None:
+        """Record ``dq_radps`` as the command issued at ``t_s`` (s), for a subclass that
+        maps to joints itself (the protective stop ramps down from it)."""
+        self._last_dq = dq_radps
+        self._last_t = t_s
+
     def joint_command(self, state: ControlState, v: Vec3, q_list: list[float]) -> JointCommand:
         """The joint speeds (rad/s) for the linear TCP velocity ``v`` (m/s, base frame),
         recorded as the command issued at ``state.t_s`` (the stop ramps down from it).

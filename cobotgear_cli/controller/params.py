@@ -12,6 +12,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from cobotgear_cli.controller.arm_params import ArmParams
+
 BlendForm = Literal["exp_rate", "exp_rate_shifted", "exp_length"]
 TanhForm = Literal["elementwise", "norm"]
 VelocitySource = Literal["measured", "commanded"]
@@ -148,6 +150,7 @@ class ControllerParams(BaseModel):
     ssm_separation_offset_m: float = Field(
         0.04, ge=0.0, le=1.0, description="ssm: separation = d_RO minus this (hand radius)"
     )
+    arm: ArmParams = Field(default_factory=lambda: ArmParams())
     dls_w0: float = Field(
         0.01, gt=0.0, le=1.0, description="manipulability below which damping starts"
     )

@@ -5,11 +5,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from cobotgear_cli.controller.arm import CobotGearArmController
 from cobotgear_cli.controller.base import SafeController
 from cobotgear_cli.controller.cobotgear import CobotGearController
 from cobotgear_cli.controller.none import PositionOnlyController
 from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.controller.ssm import SsmController
+from cobotgear_cli.controller.ssm_tracked import TrackedSsmController
 from cobotgear_cli.controller.state import JointLimits
 from cobotgear_cli.controller.velocity import HandVelocityPredictor
 
@@ -36,7 +38,9 @@ CONTROLLERS: dict[str, Factory] = {
     "apf": _apf,
     "cobotgear": _plain(CobotGearController),
     "cobotgear-velocity": _velocity_aware,
-    "ssm": _plain(SsmController),
+    "cobotgear-arm": _plain(CobotGearArmController),
+    "ssm": _plain(TrackedSsmController),
+    "ssm-iso13855": _plain(SsmController),
 }
 
 #: The controller names, in the order of the comparison tables.

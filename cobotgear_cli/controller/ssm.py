@@ -1,4 +1,5 @@
-"""``ssm``: ISO/TS 15066 speed and separation monitoring on the nominal path.
+"""``ssm-iso13855``: ISO/TS 15066 speed and separation monitoring on the nominal path, with
+ISO 13855's constant human speed (the measured-speed version is ``ssm``, ssm_tracked.py).
 
 Not in the paper: the standard's alternative, for comparison. The TCP follows the position
 controller's path (eqs. 1-3); its speed is scaled so that the separation S (m, TCP to hand

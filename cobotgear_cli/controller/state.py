@@ -25,6 +25,41 @@ class HandEstimate:
     valid: bool = True
 
 
+@dataclass(frozen=True, slots=True)
+class TrackedPoint:
+    """One tracked human point (``hand``, ``elbow``, ``shoulder``, ``head``, ...) as its
+    tracker reports it: position (m, base frame), stamp (s), validity, and the radius of
+    the body around it (m) that separations are measured to."""
+
+    name: str
+    position_in_base: np.ndarray
+    stamp_s: float
+    valid: bool = True
+    radius_m: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class TrackedSegment:
+    """A human limb between two tracked points (e.g. ``forearm`` = elbow to hand): the
+    controller takes the nearest point on the segment. ``radius_m`` is the limb's."""
+
+    name: str
+    start: str
+    end: str
+    radius_m: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class PointJacobian:
+    """A control point on the robot: its position (m, base frame) and its 3x6 linear
+    Jacobian (m/rad, base frame, at the point); ``radius_m`` is the link's radius there."""
+
+    name: str
+    position_in_base: np.ndarray
+    jacobian_in_base: np.ndarray
+    radius_m: float = 0.0
+
+
 class TcpKinematics(Protocol):
     """What a robot model computes for one configuration (``robot/model.py``'s Kinematics)."""
 
@@ -41,6 +76,8 @@ class RobotState:
     ``jacobian_in_base`` is the 6x6 TCP Jacobian, linear rows first, expressed in the base
     frame at the TCP origin (pinocchio's LOCAL_WORLD_ALIGNED, rotated into ``base``);
     ``manipulability`` is |det J| (the robot model knows a closed form).
+    ``point_jacobians`` are the control points of the links, computed only for a
+    controller whose ``needs_point_jacobians`` is True (else None).
     """
 
     q: np.ndarray
@@ -50,9 +87,16 @@ class RobotState:
     jacobian_in_base: np.ndarray
     tcp_velocity_in_base: np.ndarray
     manipulability: float
+    point_jacobians: tuple[PointJacobian, ...] | None = None
 
     @classmethod
-    def from_kinematics(cls, q: np.ndarray, dq: np.ndarray, kin: TcpKinematics) -> RobotState:
+    def from_kinematics(
+        cls,
+        q: np.ndarray,
+        dq: np.ndarray,
+        kin: TcpKinematics,
+        point_jacobians: tuple[PointJacobian, ...] | None = None,
+    ) -> RobotState:
         """The state at joint positions ``q`` (rad) and speeds ``dq`` (rad/s), with the TCP
         velocity v = J[:3] dq (m/s) from the kinematics of ``q``."""
         return cls(
@@ -63,6 +107,7 @@ class RobotState:
             kin.jacobian_in_base,
             kin.jacobian_in_base[:3] @ dq,
             kin.manipulability,
+            point_jacobians,
         )
 
     @classmethod
@@ -74,7 +119,11 @@ class RobotState:
 
 @dataclass(frozen=True, slots=True)
 class ControlState:
-    """Everything a controller tick may read: time, robot, hand estimate and goal."""
+    """Everything a controller tick may read: time, robot, hand estimate and goal.
+
+    ``human_points`` are the tracked human points (the hand among them when tracked);
+    empty means the hand estimate is the only one (the paper's setup). ``human_segments``
+    join two of them by name."""
 
     t_s: float
     robot: RobotState
@@ -82,6 +131,8 @@ class ControlState:
     goal_in_base: np.ndarray
     goal_rot_in_base: np.ndarray
     goal_velocity_in_base: np.ndarray
+    human_points: tuple[TrackedPoint, ...] = ()
+    human_segments: tuple[TrackedSegment, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)

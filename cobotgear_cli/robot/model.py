@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from cobotgear_cli.controller.state import JointLimits
+from cobotgear_cli.controller.state import JointLimits, PointJacobian
 from cobotgear_cli.errors import UnreachableError
 from cobotgear_cli.robot.urdf import ur10_urdf
 
@@ -23,6 +23,19 @@ from cobotgear_cli.robot.urdf import ur10_urdf
 UR10_SPEED_LIMITS_RADPS = np.array([2.0944, 2.0944, 3.1416, 3.1416, 3.1416, 3.1416])
 #: Elbow-up, tool-down seed for inverse kinematics (rad); its pan angle is re-aimed.
 ELBOW_UP_SEED_RAD = np.array([0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0])
+#: Control points of ``cobotgear-arm``: (name, parent joint, offset in the joint frame m,
+#: link radius m). The offsets follow the URDF's joint placements (upper arm 0.612 m and
+#: forearm 0.5723 m along the joint z axes); the radii are approximate UR10 tube radii
+#: (upper arm and elbow 75 mm, forearm 60 mm, wrists 50 mm; UR10 technical drawing,
+#: unverified). ``tool_mid`` and ``tcp`` are added from the tool offset.
+ARM_CONTROL_POINTS: tuple[tuple[str, str, tuple[float, float, float], float], ...] = (
+    ("upper_arm_mid", "shoulder_lift_joint", (0.0, 0.0, 0.306), 0.075),
+    ("elbow", "elbow_joint", (0.0, 0.0, 0.0), 0.075),
+    ("forearm_mid", "elbow_joint", (0.0, 0.0, 0.28615), 0.06),
+    ("wrist_1", "wrist_1_joint", (0.0, 0.0, 0.0), 0.05),
+    ("wrist_2", "wrist_2_joint", (0.0, 0.0, 0.0), 0.05),
+    ("wrist_3", "wrist_3_joint", (0.0, 0.0, 0.0), 0.05),
+)
 JOINT_NAMES = (
     "shoulder_pan_joint",
     "shoulder_lift_joint",
@@ -73,6 +86,7 @@ class UR10Model:
         self.tcp_frame = self.model.addFrame(
             pin.Frame("tcp", f.parentJoint, tool0, f.placement * offset, pin.FrameType.OP_FRAME)
         )
+        self._control_points = self._add_control_points(f, tool0, offset)
         self.data = self.model.createData()
         self.tool_offset_in_flange = np.asarray(tool_offset_in_flange, dtype=float)
         # link lengths of the URDF (upper arm, forearm, wrist 2) for the closed-form |det J|
@@ -95,6 +109,57 @@ class UR10Model:
             lower_rad=np.asarray(self.model.lowerPositionLimit, dtype=float).copy(),
             upper_rad=np.asarray(self.model.upperPositionLimit, dtype=float).copy(),
         )
+
+    def _add_control_points(
+        self, tool0_frame: pin.Frame, tool0: int, tcp_offset: pin.SE3
+    ) -> tuple[tuple[str, int, float], ...]:
+        """Add an OP frame per control point; (name, frame id, link radius m)."""
+        m = self.model
+        points = []
+        for name, joint, offset, radius in ARM_CONTROL_POINTS:
+            jid = m.getJointId(joint)
+            place = pin.SE3(np.eye(3), np.asarray(offset, dtype=float))
+            fid = m.addFrame(pin.Frame(f"cp_{name}", jid, 0, place, pin.FrameType.OP_FRAME))
+            points.append((name, fid, radius))
+        half = pin.SE3(np.eye(3), 0.5 * tcp_offset.translation)
+        fid = m.addFrame(
+            pin.Frame(
+                "cp_tool_mid",
+                tool0_frame.parentJoint,
+                tool0,
+                tool0_frame.placement * half,
+                pin.FrameType.OP_FRAME,
+            )
+        )
+        points.append(("tool_mid", fid, 0.0))
+        points.append(("tcp", self.tcp_frame, 0.0))
+        return tuple(points)
+
+    @property
+    def control_point_names(self) -> tuple[str, ...]:
+        return tuple(name for name, _, _ in self._control_points)
+
+    def point_jacobians(
+        self, q: np.ndarray, tool_radius_m: float = 0.0
+    ) -> tuple[PointJacobian, ...]:
+        """Position (m) and 3x6 linear Jacobian (m/rad) of every control point, base frame
+        (pinocchio LOCAL_WORLD_ALIGNED at the point, rotated into ``base``). The tool's
+        points get ``tool_radius_m``."""
+        m, d = self.model, self.data
+        pin.computeJointJacobians(m, d, q)
+        pin.updateFramePlacements(m, d)
+        out = []
+        for name, fid, radius in self._control_points:
+            jac = pin.getFrameJacobian(m, d, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+            out.append(
+                PointJacobian(
+                    name,
+                    self.world_to_base(d.oMf[fid].translation),
+                    self._r_bw @ jac,
+                    radius if radius > 0.0 else tool_radius_m,
+                )
+            )
+        return tuple(out)
 
     # -- frames -----------------------------------------------------------------------
     def world_to_base(self, p_world: np.ndarray) -> np.ndarray:

@@ -15,8 +15,9 @@ import time
 
 import numpy as np
 
-from cobotgear_cli.controller import ControlState, Mode, RobotState
+from cobotgear_cli.controller import Mode
 from cobotgear_cli.controller.registry import make_controller
+from cobotgear_cli.sim.control_state import control_state, wants_point_jacobians
 from cobotgear_cli.sim.free_drive import Admittance
 from cobotgear_cli.sim.human import SegmentMotion, StaticHand
 from cobotgear_cli.sim.outcome import (
@@ -72,6 +73,7 @@ class _Episode:
         q0, self.rot_goal = start_configuration(self.model, cfg)
         self.controller = make_controller(cfg.controller, self.model.limits)
         self.controller.reset()
+        self.point_jacobians = wants_point_jacobians(self.controller)
         self.admittance = Admittance(
             cfg.sim.free_drive_mass_kg,
             cfg.sim.free_drive_damping_nspm,
@@ -192,9 +194,15 @@ class _Episode:
         """One control tick: measure the hand, advance the goal, run the controller."""
         est = self.tracker.measure(t, self.hand)
         self.meas = est.position_in_base
-        robot = RobotState.from_kinematics(self.q, self.dq, self.kin)
-        self._advance_goal(t, robot.tcp_velocity_in_base)
-        state = ControlState(t, robot, est, self.goal, self.rot_goal, self.goal_vel)
+        v_tcp = self.kin.jacobian_in_base[:3] @ self.dq
+        self._advance_goal(t, v_tcp)
+        goal = (self.goal, self.rot_goal, self.goal_vel)
+        model = self.model if self.point_jacobians else None
+        radius = self.cfg.robot.tool_radius_m
+        state = control_state(
+            t, self.q, self.dq, self.kin, est, goal, model=model, tool_radius_m=radius
+        )
+        robot = state.robot
         out = self.controller.step(state)
         self.mode, self.v_cmd, self.weight = out.mode, out.v_cmd_in_base, out.blend_weight
         self.tick_modes.append(out.mode.value)

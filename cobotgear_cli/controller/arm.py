@@ -1,0 +1,158 @@
+"""``cobotgear-arm``: the paper's law at the TCP, extended to the whole arm.
+
+Not in the paper (its future work: "additional tracking points on the human limbs"). Per
+tick:
+
+1. the TCP linear velocity v comes from the paper's controller (``controller/cobotgear.py``
+   run inside, unchanged: position control, type-1/type-2 avoidance, blend, free drive);
+2. the control points of the links and the tool (``robot/model.py``'s
+   ``ARM_CONTROL_POINTS``, tool midpoint, TCP) each take their nearest human body: the
+   tracked points of ``state.human_points`` and ``state.human_segments``, or the gated
+   hand alone when no other point is given;
+3. each point within d_AT whose task motion would approach its body too fast adds the
+   radial repulsion row of ``controller/arm_law.py``;
+4. the rows join the TCP twist (v, orientation hold) by weighted damped least squares
+   (``arm.combine = "weighted"``) or in the null space of the TCP position task
+   (``"null_space"``), then the shared slowing (singularity, joint-limit margin, joint
+   speed limits, one uniform factor) applies.
+
+Free drive and the protective stop are the inner controller's decisions; the stop ramps
+this controller's own last command.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar
+
+import numpy as np
+
+from cobotgear_cli.controller.arm_law import (
+    HumanBody,
+    combine_null_space,
+    combine_weighted,
+    repulsion_rows,
+)
+from cobotgear_cli.controller.base import SafeController
+from cobotgear_cli.controller.cobotgear import CobotGearController
+from cobotgear_cli.controller.joint_mapping import (
+    damped_least_squares,
+    damping,
+    limit_margin_scale,
+    orientation_error,
+    singularity_scale,
+    uniform_speed_scale,
+)
+from cobotgear_cli.controller.modes import Mode
+from cobotgear_cli.controller.output import ControlOutput
+from cobotgear_cli.controller.params import ControllerParams
+from cobotgear_cli.controller.state import ControlState, JointLimits
+from cobotgear_cli.controller.vec3 import saturate, scale
+
+
+def human_bodies(state: ControlState, hand: tuple[float, float, float], hand_radius_m: float):
+    """The bodies the arm law watches: the valid tracked points and the segments between
+    two of them, or the gated hand alone when ``state.human_points`` is empty."""
+    if not state.human_points:
+        return [HumanBody("hand", np.asarray(hand, dtype=float), None, hand_radius_m)]
+    by_name = {}
+    bodies = []
+    for pt in state.human_points:
+        pos = np.asarray(pt.position_in_base, dtype=float)
+        if pt.valid and np.all(np.isfinite(pos)):
+            if pt.name == "hand":
+                pos = np.asarray(hand, dtype=float)  # the gated hand wins over the raw one
+            by_name[pt.name] = pos
+            bodies.append(HumanBody(pt.name, pos, None, pt.radius_m))
+    for seg in state.human_segments:
+        if seg.start in by_name and seg.end in by_name:
+            bodies.append(HumanBody(seg.name, by_name[seg.start], by_name[seg.end], seg.radius_m))
+    return bodies
+
+
+class CobotGearArmController(SafeController):
+    """The paper's TCP law plus repulsion rows at the control points of the links."""
+
+    needs_point_jacobians: ClassVar[bool] = True
+
+    def __init__(self, params: ControllerParams, limits: JointLimits, *, name: str | None = None):
+        self.inner = CobotGearController(params, limits, name="cobotgear")
+        #: the rows of the last tick (for tests and traces)
+        self.last_rows: list = []
+        super().__init__(params, limits, name=name)
+
+    def reset(self) -> None:
+        super().reset()
+        self.inner.reset()
+        self.last_rows = []
+
+    def step(self, state: ControlState) -> ControlOutput:
+        t = state.t_s
+        inputs = self.checked_inputs(state)
+        out = self.inner.step(state)
+        if inputs is None or out.mode is Mode.PROTECTIVE_STOP:
+            self.last_rows = []
+            return self.protective_stop(t)
+        if out.torque_mode:
+            self.last_rows = []
+            self.command_zero(t)
+            return out
+        points = state.robot.point_jacobians
+        if points is None:  # no point kinematics handed in: the paper's law only
+            self.record_command(out.dq_radps, t)
+            return out
+        dq, joint_scale, lam2 = self._command(state, out, inputs.hand, inputs.q, points)
+        self.record_command(dq, t)
+        v_out = tuple((state.robot.jacobian_in_base[:3] @ dq).tolist())
+        return ControlOutput(
+            dq,
+            out.mode,
+            v_out,
+            out.d_ro_m,
+            out.cos_angle,
+            out.blend_weight,
+            joint_scale,
+            lam2,
+            out.degenerate,
+        )
+
+    def _command(self, state: ControlState, out: ControlOutput, hand, q_list, points):
+        p = self.params
+        robot = state.robot
+        jac = robot.jacobian_in_base
+        omega = saturate(
+            scale(orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base), p.k_ori),
+            p.omega_max_radps,
+        )
+        v = out.v_cmd_in_base
+        if out.joint_scale > 1e-9:  # the inner law's own joint slowing is applied below
+            v = scale(v, 1.0 / out.joint_scale)
+        twist = np.array([*v, *omega])
+        w = robot.manipulability
+        lam2 = damping(w, p.dls_lambda_max, p.dls_w0) if math.isfinite(w) else p.dls_lambda_max**2
+        dq_task = damped_least_squares(jac, twist.copy(), lam2)
+        bodies = human_bodies(state, hand, p.arm.hand_radius_m)
+        rows = repulsion_rows(points, bodies, dq_task, p.d_at, p.arm, p.rho_min_m)
+        self.last_rows = rows
+        if not rows:
+            dq = dq_task
+        elif p.arm.combine == "weighted":
+            dq = combine_weighted(jac, twist, rows, p.arm.orientation_weight, lam2)
+        else:
+            dq = combine_null_space(jac, twist, rows, p.arm.orientation_weight, lam2)[0]
+        if not np.all(np.isfinite(dq)):
+            return np.zeros(6), 0.0, lam2
+        extra = 1.0
+        if not (w >= p.singular_check_w):
+            extra = (
+                singularity_scale(jac, p.singular_cond_slow, p.singular_cond_stop)
+                if math.isfinite(w)
+                else 0.0
+            )
+        dq_list = dq.tolist()
+        s = extra * limit_margin_scale(
+            q_list, dq_list, self.limits.lower_rad, self.limits.upper_rad, p.joint_limit_margin_rad
+        )
+        s *= uniform_speed_scale(dq_list, self.limits.speed_radps)
+        lim = self.limits.speed_radps
+        return np.clip(dq * s, -lim, lim), s, lam2

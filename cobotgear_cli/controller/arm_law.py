@@ -1,0 +1,177 @@
+"""The whole-arm law of ``cobotgear-arm``: repulsion rows at the control points and their
+combination with the TCP task (docs/controllers.md, "Whole-arm law").
+
+With the joint speeds qdot (rad/s), the TCP twist task J qdot = t (6 rows: the linear
+velocity from the paper's law and the orientation hold), and for each control point i
+(position p_i, 3x6 Jacobian J_i, both base frame) the nearest human point h_i, the unit
+vector n_i = (h_i - p_i) / |h_i - p_i| and the surface distance
+rho_i = |h_i - p_i| - r_link,i - r_human,i (m), a point inside d_AT gets one scalar row
+
+    n_i^T J_i qdot = -u_i,  u_i = min(u_max, k_arm (1/rho_i^2 - 1/d_AT^2))   (m/s)
+
+(retreat along n_i), weight w_i = w_max (1 - rho_i/d_AT)^2, but only when the task motion
+alone would bring the point closer than that (n_i^T J_i qdot_task > -u_i): the rows are
+the radial part of the paper's eq. (4) at that point, active as inequalities.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from cobotgear_cli.controller.arm_params import ArmParams
+from cobotgear_cli.controller.state import PointJacobian
+
+
+class HumanBody(NamedTuple):
+    """A tracked human point (``end`` None) or a segment from ``start`` to ``end`` (m)."""
+
+    name: str
+    start: np.ndarray
+    end: np.ndarray | None
+    radius_m: float
+
+
+class RepulsionRow(NamedTuple):
+    """One active control point: its row n_i^T J_i (1x6), target -u_i (m/s), weight."""
+
+    point: str
+    human: str
+    n: np.ndarray
+    rho_m: float
+    retreat_mps: float
+    weight: float
+    row: np.ndarray
+
+
+def closest_on_body(p: np.ndarray, body: HumanBody) -> np.ndarray:
+    """The point of ``body`` nearest to ``p`` (m)."""
+    if body.end is None:
+        return body.start
+    ab = body.end - body.start
+    denom = float(ab @ ab)
+    s = 0.0 if denom <= 1e-18 else min(1.0, max(0.0, float((p - body.start) @ ab) / denom))
+    return body.start + s * ab
+
+
+def nearest_body(
+    p: np.ndarray, bodies: Sequence[HumanBody]
+) -> tuple[HumanBody, np.ndarray, float] | None:
+    """(body, nearest point on it, surface distance to its surface m) for the closest
+    body, or None when there is none."""
+    best = None
+    for body in bodies:
+        h = closest_on_body(p, body)
+        d = float(np.linalg.norm(h - p)) - body.radius_m
+        if best is None or d < best[2]:
+            best = (body, h, d)
+    return best
+
+
+def retreat_speed(rho_m: float, d_at_m: float, p: ArmParams, rho_min_m: float) -> float:
+    """u = min(u_max, k_arm (1/rho^2 - 1/d_AT^2)) (m/s) for rho < d_AT, else 0."""
+    if rho_m >= d_at_m:
+        return 0.0
+    r = max(rho_m, rho_min_m)
+    return min(p.max_retreat_mps, p.k_arm_m3ps * (1.0 / (r * r) - 1.0 / (d_at_m * d_at_m)))
+
+
+def row_weight(rho_m: float, d_at_m: float, p: ArmParams) -> float:
+    """w = w_max (1 - rho/d_AT)^2 inside d_AT (1 at contact or deeper), else 0."""
+    if rho_m >= d_at_m:
+        return 0.0
+    x = 1.0 - max(rho_m, 0.0) / d_at_m
+    return p.weight_max * x * x
+
+
+def repulsion_rows(
+    points: Sequence[PointJacobian],
+    bodies: Sequence[HumanBody],
+    dq_task: np.ndarray,
+    d_at_m: float,
+    p: ArmParams,
+    rho_min_m: float,
+) -> list[RepulsionRow]:
+    """The active rows: control points within d_AT of a human body whose task motion
+    (J_i dq_task) would approach it faster than -u_i allows."""
+    rows = []
+    for cp in points:
+        found = nearest_body(cp.position_in_base, bodies)
+        if found is None:
+            continue
+        body, h, surface = found
+        rho = surface - cp.radius_m
+        if rho >= d_at_m:
+            continue
+        x = h - cp.position_in_base
+        dist = float(np.linalg.norm(x))
+        if dist < 1e-9:
+            continue
+        n = x / dist
+        row = n @ cp.jacobian_in_base
+        u = retreat_speed(rho, d_at_m, p, rho_min_m)
+        if float(row @ dq_task) > -u:  # the task alone would approach faster than allowed
+            rows.append(
+                RepulsionRow(cp.name, body.name, n, rho, u, row_weight(rho, d_at_m, p), row)
+            )
+    return rows
+
+
+def _dls(a: np.ndarray, b: np.ndarray, lam2: float) -> np.ndarray:
+    """x = A^T (A A^T + lambda^2 I)^-1 b, via least squares when lambda = 0."""
+    if lam2 > 0.0:
+        return a.T @ np.linalg.solve(a @ a.T + lam2 * np.eye(a.shape[0]), b)
+    return np.linalg.lstsq(a, b, rcond=1e-10)[0]
+
+
+def combine_weighted(
+    jac: np.ndarray, twist: np.ndarray, rows: Sequence[RepulsionRow], w_ori: float, lam2: float
+) -> np.ndarray:
+    """Weighted damped least squares over the stacked rows:
+
+    qdot = argmin sum_k w_k (a_k qdot - b_k)^2 + lambda^2 |qdot|^2,
+
+    with weights 1 (TCP linear), w_ori (orientation) and w_i (repulsion rows). Without
+    rows a 6x6 J gives the plain DLS solution, whatever the weights."""
+    a = [jac[:3], jac[3:]]
+    b = [twist[:3], twist[3:]]
+    w = [np.ones(3), np.full(3, w_ori)]
+    for r in rows:
+        a.append(r.row[None, :])
+        b.append(np.array([-r.retreat_mps]))
+        w.append(np.array([r.weight]))
+    a_all, b_all, w_all = np.vstack(a), np.concatenate(b), np.concatenate(w)
+    sw = np.sqrt(w_all)
+    aw = a_all * sw[:, None]
+    lhs = aw.T @ aw + max(lam2, 1e-12) * np.eye(6)
+    return np.linalg.solve(lhs, aw.T @ (b_all * sw))
+
+
+def combine_null_space(
+    jac: np.ndarray, twist: np.ndarray, rows: Sequence[RepulsionRow], w_ori: float, lam2: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """TCP position first, then orientation and repulsion in its null space:
+
+    qdot_1 = J_p^+ v,  N = I - J_p^+ J_p,  qdot = qdot_1 + N (B N)^+_lambda (b - B qdot_1),
+
+    with J_p = J[:3], B the stacked secondary rows (sqrt-weighted) and b their targets.
+    J_p N = 0, so the secondary term leaves the TCP velocity unchanged to first order.
+    Returns (qdot, qdot_1)."""
+    jp = jac[:3]
+    jp_pinv = np.linalg.pinv(jp, rcond=1e-6)
+    dq1 = jp_pinv @ twist[:3]
+    null = np.eye(6) - jp_pinv @ jp
+    sw_o = math.sqrt(w_ori)
+    b_rows = [jac[3:] * sw_o]
+    b_vals = [twist[3:] * sw_o]
+    for r in rows:
+        s = math.sqrt(r.weight)
+        b_rows.append(r.row[None, :] * s)
+        b_vals.append(np.array([-r.retreat_mps * s]))
+    bm, bv = np.vstack(b_rows), np.concatenate(b_vals)
+    bn = bm @ null
+    dq2 = _dls(bn, bv - bm @ dq1, max(lam2, 1e-6))
+    return dq1 + null @ dq2, dq1
