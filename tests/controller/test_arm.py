@@ -1,0 +1,157 @@
+"""``cobotgear-arm``: the repulsion rows push each control point away from its human
+point, the null-space combination leaves the TCP task alone, far away it is ``cobotgear``."""
+
+import numpy as np
+
+from cobotgear_cli.controller import ControllerParams, ControlState, HandEstimate, RobotState
+from cobotgear_cli.controller.arm_law import (
+    HumanBody,
+    closest_on_body,
+    combine_null_space,
+    combine_weighted,
+    repulsion_rows,
+    retreat_speed,
+)
+from cobotgear_cli.controller.arm_params import ArmParams
+from cobotgear_cli.controller.joint_mapping import damped_least_squares
+from cobotgear_cli.controller.registry import make_controller
+from cobotgear_cli.controller.state import TrackedPoint, TrackedSegment
+from tests.controller.test_cobotgear import GOAL, LIMITS, MODEL, Q0
+
+P = ControllerParams()
+ROT = np.diag([1.0, -1.0, -1.0])
+
+
+def arm_state(q, hand, points=True, human_points=(), segments=()):
+    k = MODEL.kinematics(q)
+    pj = MODEL.point_jacobians(q, 0.0175) if points else None
+    robot = RobotState.from_kinematics(q, np.zeros(6), k, pj)
+    est = HandEstimate(np.asarray(hand, dtype=float), 0.0)
+    return ControlState(0.0, robot, est, GOAL, ROT, np.zeros(3), human_points, segments)
+
+
+def task(q):
+    """A TCP twist toward GOAL and its joint speeds (no damping: Q0 is regular)."""
+    k = MODEL.kinematics(q)
+    v = 0.2 * (GOAL - k.tcp_in_base) / np.linalg.norm(GOAL - k.tcp_in_base)
+    twist = np.concatenate([v, np.zeros(3)])
+    return k.jacobian_in_base, twist, damped_least_squares(k.jacobian_in_base, twist, 0.0)
+
+
+def human_in_the_way(cp, dq_task, rho_m):
+    """A hand sphere (4 cm) where the point's task motion goes, rho_m from its surface."""
+    v = cp.jacobian_in_base @ dq_task
+    d = v / np.linalg.norm(v)
+    r = 0.04
+    return HumanBody("hand", cp.position_in_base + d * (rho_m + cp.radius_m + r), None, r)
+
+
+def test_repulsion_pushes_every_control_point_away_from_its_human_point():
+    jac, twist, dq_task = task(Q0)
+    for cp in MODEL.point_jacobians(Q0, 0.0175):
+        if np.linalg.norm(cp.jacobian_in_base @ dq_task) < 1e-3:
+            continue  # a point the task does not move
+        body = human_in_the_way(cp, dq_task, 0.03)
+        rows = repulsion_rows([cp], [body], dq_task, P.d_at, P.arm, P.rho_min_m)
+        assert len(rows) == 1 and rows[0].point == cp.name
+        n = rows[0].n
+        before = float(n @ cp.jacobian_in_base @ dq_task)
+        assert before > 0.0  # negative control: the task alone approaches the human point
+        after_w = float(n @ cp.jacobian_in_base @ combine_weighted(jac, twist, rows, 0.1, 0.0))
+        assert after_w < 0.0, cp.name  # the weighted law moves the point away
+        if cp.name != "tcp":  # the TCP's own row has no room in its position task's null space
+            dq_n = combine_null_space(jac, twist, rows, P.arm.orientation_weight, 0.0)[0]
+            assert float(n @ cp.jacobian_in_base @ dq_n) < before - 1e-4, cp.name
+
+
+def test_rows_are_inequalities_and_stay_inside_d_at():
+    jac, twist, dq_task = task(Q0)
+    cp = {p.name: p for p in MODEL.point_jacobians(Q0)}["wrist_2"]
+    body = human_in_the_way(cp, dq_task, 0.15)
+    assert len(repulsion_rows([cp], [body], dq_task, P.d_at, P.arm, P.rho_min_m)) == 1
+    # the same point with the task moving it away faster than u (0.01 m/s here): no row
+    assert np.linalg.norm(cp.jacobian_in_base @ dq_task) > retreat_speed(0.15, 0.2, P.arm, 0.01)
+    assert repulsion_rows([cp], [body], -dq_task, P.d_at, P.arm, P.rho_min_m) == []
+    # beyond d_AT: no row
+    far = human_in_the_way(cp, dq_task, P.d_at + 0.01)
+    assert repulsion_rows([cp], [far], dq_task, P.d_at, P.arm, P.rho_min_m) == []
+
+
+def test_null_space_term_leaves_the_tcp_velocity_unchanged():
+    jac, twist, dq_task = task(Q0)
+    pts = MODEL.point_jacobians(Q0, 0.0175)
+    cp = {p.name: p for p in pts}["forearm_mid"]
+    rows = repulsion_rows(pts, [human_in_the_way(cp, dq_task, 0.02)], dq_task, 0.2, P.arm, 0.01)
+    assert rows
+    dq, dq1 = combine_null_space(jac, twist, rows, P.arm.orientation_weight, 0.0)
+    assert np.linalg.norm(dq - dq1) > 1e-3  # the secondary term does something
+    assert np.allclose(jac[:3] @ dq, twist[:3], atol=1e-9)
+    assert np.allclose(jac[:3] @ dq1, twist[:3], atol=1e-9)
+    # negative control: the weighted combination trades the TCP velocity for the rows
+    dq_w = combine_weighted(jac, twist, rows, P.arm.orientation_weight, 0.0)
+    assert np.linalg.norm(jac[:3] @ dq_w - twist[:3]) > 1e-3
+
+
+def test_retreat_speed_vanishes_at_d_at_and_grows_inward():
+    p = ArmParams()
+    speeds = [retreat_speed(r, 0.2, p, 0.01) for r in (0.2, 0.15, 0.1, 0.05, 0.02)]
+    assert speeds[0] == 0.0
+    assert all(a < b for a, b in zip(speeds, speeds[1:], strict=False))
+    assert speeds[-1] == p.max_retreat_mps
+
+
+def test_nearest_point_on_a_segment():
+    seg = HumanBody("forearm", np.zeros(3), np.array([1.0, 0.0, 0.0]), 0.03)
+    assert np.allclose(closest_on_body(np.array([0.3, 0.5, 0.0]), seg), [0.3, 0.0, 0.0])
+    assert np.allclose(closest_on_body(np.array([-2.0, 0.5, 0.0]), seg), [0.0, 0.0, 0.0])
+    assert np.allclose(closest_on_body(np.array([3.0, 0.5, 0.0]), seg), [1.0, 0.0, 0.0])
+
+
+def test_far_from_the_human_it_is_the_papers_controller():
+    hand = (0.0, -1.5, 0.7)
+    arm = make_controller(ControllerParams(kind="cobotgear-arm"), LIMITS)
+    paper = make_controller(ControllerParams(kind="cobotgear"), LIMITS)
+    a, b = arm.step(arm_state(Q0, hand)), paper.step(arm_state(Q0, hand))
+    assert np.allclose(a.dq_radps, b.dq_radps, atol=1e-9) and a.mode is b.mode
+    assert arm.last_rows == []
+
+
+def test_a_hand_at_the_elbow_changes_the_command_and_moves_the_elbow_away():
+    pts = {p.name: p for p in MODEL.point_jacobians(Q0)}
+    elbow = pts["elbow"]
+    _, _, dq_task = task(Q0)
+    hand = human_in_the_way(elbow, dq_task, 0.03).start
+    arm = make_controller(ControllerParams(kind="cobotgear-arm"), LIMITS)
+    paper = make_controller(ControllerParams(kind="cobotgear"), LIMITS)
+    a, b = arm.step(arm_state(Q0, hand)), paper.step(arm_state(Q0, hand))
+    assert any(r.point == "elbow" for r in arm.last_rows)
+    n = (hand - elbow.position_in_base) / np.linalg.norm(hand - elbow.position_in_base)
+    assert n @ elbow.jacobian_in_base @ a.dq_radps < n @ elbow.jacobian_in_base @ b.dq_radps
+    assert np.all(np.abs(a.dq_radps) <= LIMITS.speed_radps)
+    # without point Jacobians in the state it falls back to the paper's law
+    c = make_controller(ControllerParams(kind="cobotgear-arm"), LIMITS)
+    assert np.allclose(c.step(arm_state(Q0, hand, points=False)).dq_radps, b.dq_radps)
+
+
+def test_tracked_points_and_segments_are_watched():
+    pts = {p.name: p for p in MODEL.point_jacobians(Q0)}
+    _, _, dq_task = task(Q0)
+    elbow_h = human_in_the_way(pts["forearm_mid"], dq_task, 0.02).start
+    far_hand = (0.0, -1.5, 0.7)
+    humans = (
+        TrackedPoint("hand", np.array(far_hand), 0.0, True, 0.04),
+        TrackedPoint("elbow", elbow_h, 0.0, True, 0.04),
+    )
+    arm = make_controller(ControllerParams(kind="cobotgear-arm"), LIMITS)
+    arm.step(arm_state(Q0, far_hand, human_points=humans))
+    assert any(r.human == "elbow" for r in arm.last_rows)
+    # negative control: the same elbow, reported invalid, is not watched
+    lost = (humans[0], TrackedPoint("elbow", elbow_h, 0.0, False, 0.04))
+    arm.reset()
+    arm.step(arm_state(Q0, far_hand, human_points=lost))
+    assert arm.last_rows == []
+    # a forearm segment hand-elbow is watched along its length
+    seg = (TrackedSegment("forearm", "elbow", "hand", 0.035),)
+    arm.reset()
+    arm.step(arm_state(Q0, far_hand, human_points=humans, segments=seg))
+    assert any(r.human in ("forearm", "elbow") for r in arm.last_rows)
