@@ -31,7 +31,11 @@ def test_config_show_prints_effective_toml():
         (["--set", "controller.theta_obs_deg=200"], "theta_obs_deg"),
         (["--set", "controller.d_at=-1"], "controller.d_at"),
         (["--set", "controller.kind=foo"], "controller.kind 'foo' is not a controller"),
-        (["--controller", "foo"], "choose from none, apf, cobotgear, cobotgear-velocity, ssm"),
+        (
+            ["--controller", "foo"],
+            "choose from none, apf, cobotgear, cobotgear-velocity, cobotgear-arm, ssm, "
+            "ssm-iso13855",
+        ),
         (["--set", "task.goal=[3.0,0.0,0.7]"], "not reachable"),
         (["--set", 'task.start="x"'], "task.start"),
         (["--config", "nope.toml"], "nope.toml"),

@@ -1,6 +1,9 @@
 """``cobotgear-arm``: the repulsion rows push each control point away from its human
 point, the null-space combination leaves the TCP task alone, far away it is ``cobotgear``."""
 
+import dataclasses
+import itertools
+
 import numpy as np
 
 from cobotgear_cli.controller import ControllerParams, ControlState, HandEstimate, RobotState
@@ -65,7 +68,7 @@ def test_repulsion_pushes_every_control_point_away_from_its_human_point():
 
 
 def test_rows_are_inequalities_and_stay_inside_d_at():
-    jac, twist, dq_task = task(Q0)
+    _, _, dq_task = task(Q0)
     cp = {p.name: p for p in MODEL.point_jacobians(Q0)}["wrist_2"]
     body = human_in_the_way(cp, dq_task, 0.15)
     assert len(repulsion_rows([cp], [body], dq_task, P.d_at, P.arm, P.rho_min_m)) == 1
@@ -96,7 +99,7 @@ def test_retreat_speed_vanishes_at_d_at_and_grows_inward():
     p = ArmParams()
     speeds = [retreat_speed(r, 0.2, p, 0.01) for r in (0.2, 0.15, 0.1, 0.05, 0.02)]
     assert speeds[0] == 0.0
-    assert all(a < b for a, b in zip(speeds, speeds[1:], strict=False))
+    assert all(a < b for a, b in itertools.pairwise(speeds))
     assert speeds[-1] == p.max_retreat_mps
 
 
@@ -155,3 +158,34 @@ def test_tracked_points_and_segments_are_watched():
     arm.reset()
     arm.step(arm_state(Q0, far_hand, human_points=humans, segments=seg))
     assert any(r.human in ("forearm", "elbow") for r in arm.last_rows)
+
+
+def test_non_finite_point_kinematics_give_a_finite_command():
+    pts = MODEL.point_jacobians(Q0)
+    bad = tuple(dataclasses.replace(p, jacobian_in_base=np.full((3, 6), np.nan)) for p in pts)
+    nan_pos = tuple(dataclasses.replace(p, position_in_base=np.full(3, np.nan)) for p in pts)
+    elbow = {p.name: p for p in pts}["elbow"]
+    hand = elbow.position_in_base + np.array([0.0, 0.0, 0.12])
+    for points in (bad, nan_pos):
+        s = arm_state(Q0, hand)
+        s = dataclasses.replace(s, robot=dataclasses.replace(s.robot, point_jacobians=points))
+        out = make_controller(ControllerParams(kind="cobotgear-arm"), LIMITS).step(s)
+        assert np.all(np.isfinite(out.dq_radps))
+        assert np.all(np.abs(out.dq_radps) <= LIMITS.speed_radps)
+
+
+def test_the_stop_ramps_down_the_arm_command_itself():
+    pts = {p.name: p for p in MODEL.point_jacobians(Q0)}
+    _, _, dq_task = task(Q0)
+    hand = human_in_the_way(pts["elbow"], dq_task, 0.03).start
+    arm = make_controller(ControllerParams(kind="cobotgear-arm"), LIMITS)
+    moving = arm.step(arm_state(Q0, hand)).dq_radps
+    paper = make_controller(ControllerParams(kind="cobotgear"), LIMITS)
+    assert not np.allclose(moving, paper.step(arm_state(Q0, hand)).dq_radps)
+    s = arm_state(Q0, hand)
+    # past hand_timeout_s (0.1 s) without a valid sample; the ramp has 0.05 s left of 0.2
+    lost = dataclasses.replace(s, t_s=0.15, hand=HandEstimate(np.asarray(hand), 0.15, False))
+    out = arm.step(lost)
+    assert out.mode.value == "protective_stop"
+    ratio = out.dq_radps / moving
+    assert np.allclose(ratio, ratio[0]) and 0.0 < ratio[0] < 1.0  # same direction, slower

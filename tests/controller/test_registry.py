@@ -6,7 +6,15 @@ from tests.controller.test_cobotgear import LIMITS
 
 
 def test_registry_names():
-    assert set(CONTROLLERS) == {"none", "apf", "cobotgear", "cobotgear-velocity", "ssm"}
+    assert set(CONTROLLERS) == {
+        "none",
+        "apf",
+        "cobotgear",
+        "cobotgear-velocity",
+        "cobotgear-arm",
+        "ssm",
+        "ssm-iso13855",
+    }
     for name in CONTROLLERS:
         c = make_controller(ControllerParams(kind=name), LIMITS)
         assert c.name == name

@@ -1,4 +1,5 @@
-"""``ssm``: ISO/TS 15066 S_p on a worked example, and the controller (controller/ssm.py)."""
+"""``ssm-iso13855``: ISO/TS 15066 S_p on a worked example, and the controller
+(controller/ssm.py)."""
 
 import math
 
@@ -37,7 +38,7 @@ def test_ssm_controller_scales_the_nominal_speed():
     tcp = MODEL.kinematics(Q0).tcp_in_base
 
     def ssm():
-        return make_controller(ControllerParams(kind="ssm"), LIMITS)
+        return make_controller(ControllerParams(kind="ssm-iso13855"), LIMITS)
 
     far = ssm().step(make_state(Q0, np.zeros(6), tcp + np.array([0.0, -3.0, 0.0])))
     near = ssm().step(make_state(Q0, np.zeros(6), tcp + np.array([0.0, -0.5, 0.0])))
