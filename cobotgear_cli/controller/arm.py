@@ -66,7 +66,8 @@ def human_bodies(state: ControlState, hand: tuple[float, float, float], hand_rad
             bodies.append(HumanBody(pt.name, pos, None, pt.radius_m))
     for seg in state.human_segments:
         if seg.start in by_name and seg.end in by_name:
-            bodies.append(HumanBody(seg.name, by_name[seg.start], by_name[seg.end], seg.radius_m))
+            a, b = by_name[seg.start], by_name[seg.end]
+            bodies.append(HumanBody(seg.name, a, b, seg.radius_m, (seg.start, seg.end)))
     return bodies
 
 

@@ -33,6 +33,7 @@ class HumanBody(NamedTuple):
     start: np.ndarray
     end: np.ndarray | None
     radius_m: float
+    ends: tuple[str, ...] = ()  #: the tracked points a segment joins (their names)
 
 
 class RepulsionRow(NamedTuple):

@@ -12,23 +12,36 @@ to the TCP:
     S_p(v_r) = v_h (T_r + T_s) + v_r T_r + v_r T_s / 2 + C + Z_d + Z_r
     v_allow = max(0, S - v_h (T_r + T_s) - C - Z_d - Z_r) / (T_r + T_s / 2)
 
-with S the separation (d_RO minus ``ssm_separation_offset_m``, m). The nominal velocity
-v_PC of the position controller is scaled by k = min(1, v_allow / |v_PC|): it slows
-continuously as S shrinks and stops (k = 0) at S = S_p(0). |v_PC| bounds the robot's
-speed toward the person, so the bound holds for any direction of travel.
+with S the separation (m). The joint command qdot of the position controller's nominal
+velocity v_PC is scaled by one factor
+
+    k = min over robot points i, human bodies b of min(1, v_allow(S_ib, v_h,ib) / |J_i qdot|),
+
+so every point slows continuously as its separation shrinks and the robot stops (k = 0)
+when any S_ib reaches S_p(0). The robot points are the control points of
+``cobotgear-arm`` (robot/model.py, with their link radii) when the state carries them,
+else the TCP; the human bodies are the tracked points and segments (``state.human_points``)
+or the gated hand, a sphere of radius ``ssm_separation_offset_m``. A point's full speed
+|J_i qdot| bounds its speed toward the person, so the bound holds for any direction.
+Each tracked point has its own velocity estimate; a segment takes the faster end.
 """
 
 from __future__ import annotations
 
 import math
+from typing import ClassVar
 
+import numpy as np
+
+from cobotgear_cli.controller.arm import human_bodies
+from cobotgear_cli.controller.arm_law import closest_on_body
 from cobotgear_cli.controller.base import SafeController
 from cobotgear_cli.controller.modes import Mode
 from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.params import ControllerParams, SsmParams
 from cobotgear_cli.controller.position import position_error, position_velocity
-from cobotgear_cli.controller.state import ControlState, JointLimits
-from cobotgear_cli.controller.vec3 import Vec3, dot, norm, scale, sub
+from cobotgear_cli.controller.state import ControlState, JointLimits, PointJacobian
+from cobotgear_cli.controller.vec3 import ZERO, Vec3, dot, finite, norm, scale, sub, v3
 from cobotgear_cli.controller.velocity import HandVelocityPredictor
 
 
@@ -70,42 +83,87 @@ def speed_scale(speed_mps: float, v_allow_mps: float) -> float:
 
 
 class TrackedSsmController(SafeController):
-    """SSM on the nominal path with the measured, directed human speed."""
+    """SSM on the nominal path with the measured, directed human speed, over the whole arm
+    when the state carries the control points (else the TCP alone)."""
+
+    needs_point_jacobians: ClassVar[bool] = True
 
     def __init__(self, params: ControllerParams, limits: JointLimits, *, name: str | None = None):
-        self.predictor = HandVelocityPredictor(params)
+        self.velocities: dict[str, HandVelocityPredictor] = {}
         super().__init__(params, limits, name=name)
 
     def reset(self) -> None:
         super().reset()
-        self.predictor.reset()
+        self.velocities = {}
+
+    def _velocity(self, name: str, position: Vec3, stamp_s: float) -> Vec3:
+        """v (m/s) of the tracked point ``name`` from its accepted samples."""
+        est = self.velocities.get(name)
+        if est is None:
+            est = self.velocities[name] = HandVelocityPredictor(self.params)
+        est.predict(position, stamp_s)
+        return est.velocity_mps
+
+    def _human_speeds(self, state: ControlState, hand: Vec3) -> dict[str, Vec3]:
+        speeds = {"hand": self._velocity("hand", hand, self.gate.stamp_s)}
+        for pt in state.human_points:
+            if pt.name != "hand" and pt.valid and finite(pt.position_in_base):
+                speeds[pt.name] = self._velocity(pt.name, v3(pt.position_in_base), pt.stamp_s)
+        return speeds
 
     def step(self, state: ControlState) -> ControlOutput:
         p = self.params
         t = state.t_s
         inputs = self.checked_inputs(state)
         if inputs is None:
-            self.predictor.reset()
+            self.velocities = {}
             return self.protective_stop(t)
         hand, tcp, q_list = inputs
-        self.predictor.predict(hand, self.gate.stamp_s)
-        v_h = directed_human_speed(self.predictor.velocity_mps, hand, tcp)
-        d_ro = norm(sub(hand, tcp))
-        separation = d_ro - p.ssm_separation_offset_m
+        speeds = self._human_speeds(state, hand)
         v = position_velocity(
             position_error(tcp, state.goal_in_base), state.goal_velocity_in_base, p
         )
-        factor = speed_scale(norm(v), allowed_speed_measured(separation, v_h, p.ssm))
-        v = scale(v, factor)
         cmd = self.joint_command(state, v, q_list)
+        factor = self._scale(state, hand, speeds, cmd.dq_radps)
+        dq = cmd.dq_radps * factor
+        self.record_command(dq, t)
         mode = Mode.POSITION if factor >= 1.0 else Mode.SSM_SLOW
         return ControlOutput(
-            cmd.dq_radps,
+            dq,
             mode,
-            scale(v, cmd.scale),
-            d_ro,
+            scale(v, cmd.scale * factor),
+            norm(sub(hand, tcp)),
             float("nan"),
             0.0,
             cmd.scale * factor,
             cmd.damping,
         )
+
+    def _scale(
+        self, state: ControlState, hand: Vec3, speeds: dict[str, Vec3], dq: np.ndarray
+    ) -> float:
+        """k = min over robot points i and human bodies b of min(1, v_allow(S_ib, v_h,ib) /
+        |J_i qdot|): the nominal joint command slowed by one factor."""
+        p = self.params
+        robot = state.robot
+        points = robot.point_jacobians
+        if points is None:
+            points = (PointJacobian("tcp", robot.tcp_in_base, robot.jacobian_in_base[:3]),)
+        bodies = human_bodies(state, hand, p.ssm_separation_offset_m)
+        factor = 1.0
+        for cp in points:
+            pos = cp.position_in_base
+            v_r = float(np.linalg.norm(cp.jacobian_in_base @ dq))
+            for body in bodies:
+                h = closest_on_body(pos, body)
+                sep = float(np.linalg.norm(h - pos)) - body.radius_m - cp.radius_m
+                ends = body.ends or (body.name,)
+                v_h = max(
+                    (directed_human_speed(speeds.get(e, ZERO), v3(h), v3(pos)) for e in ends),
+                    default=0.0,
+                )
+                k = speed_scale(v_r, allowed_speed_measured(sep, v_h, p.ssm))
+                if not math.isfinite(k):
+                    k = 0.0
+                factor = min(factor, k)
+        return factor

@@ -77,3 +77,28 @@ def test_approaching_hand_slows_ssm_and_a_receding_one_does_not():
     assert coming.mode is Mode.SSM_SLOW
     assert going.mode is Mode.POSITION
     assert np.linalg.norm(coming.v_cmd_in_base) < np.linalg.norm(going.v_cmd_in_base)
+
+
+def test_a_hand_at_a_link_slows_ssm_when_it_sees_the_arm():
+    """The separation is taken to every control point, not the TCP alone."""
+    from cobotgear_cli.controller import ControlState, RobotState
+
+    k = MODEL.kinematics(Q0)
+    pts = MODEL.point_jacobians(Q0, 0.0175)
+    elbow = {p.name: p for p in pts}["elbow"]
+    hand = elbow.position_in_base + np.array([0.0, 0.0, 0.075 + 0.04 + 0.02])  # 2 cm gap
+    assert np.linalg.norm(hand - k.tcp_in_base) > 0.5  # far from the TCP
+    s = make_state(Q0, np.zeros(6), hand)
+    whole = ControlState(
+        0.0,
+        RobotState.from_kinematics(Q0, np.zeros(6), k, pts),
+        s.hand,
+        s.goal_in_base,
+        s.goal_rot_in_base,
+        s.goal_velocity_in_base,
+    )
+    out = make_controller(ControllerParams(kind="ssm"), LIMITS).step(whole)
+    assert out.mode is Mode.SSM_SLOW and np.allclose(out.dq_radps, 0.0)
+    # negative control: with the TCP alone (no control points) it moves at full speed
+    tcp_only = make_controller(ControllerParams(kind="ssm"), LIMITS).step(s)
+    assert tcp_only.mode is Mode.POSITION and np.linalg.norm(tcp_only.dq_radps) > 0.0

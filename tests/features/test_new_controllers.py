@@ -56,4 +56,4 @@ def test_point_jacobians_only_for_the_controller_that_asks():
         name: wants_point_jacobians(make_controller(ControllerParams(kind=name), limits))
         for name in ("none", "cobotgear", "ssm", "cobotgear-arm")
     }
-    assert asks == {"none": False, "cobotgear": False, "ssm": False, "cobotgear-arm": True}
+    assert asks == {"none": False, "cobotgear": False, "ssm": True, "cobotgear-arm": True}
