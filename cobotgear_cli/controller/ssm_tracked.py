@@ -36,13 +36,13 @@ import numpy as np
 from cobotgear_cli.controller.arm import human_bodies
 from cobotgear_cli.controller.arm_law import closest_on_body
 from cobotgear_cli.controller.base import SafeController
+from cobotgear_cli.controller.human_speeds import HumanSpeeds
 from cobotgear_cli.controller.modes import Mode
 from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.params import ControllerParams, SsmParams
 from cobotgear_cli.controller.position import position_error, position_velocity
 from cobotgear_cli.controller.state import ControlState, JointLimits, PointJacobian
-from cobotgear_cli.controller.vec3 import ZERO, Vec3, dot, finite, norm, scale, sub, v3
-from cobotgear_cli.controller.velocity import HandVelocityPredictor
+from cobotgear_cli.controller.vec3 import ZERO, Vec3, dot, norm, scale, sub, v3
 
 
 def directed_human_speed(v_hand_mps: Vec3, hand: Vec3, tcp: Vec3) -> float:
@@ -89,37 +89,22 @@ class TrackedSsmController(SafeController):
     needs_point_jacobians: ClassVar[bool] = True
 
     def __init__(self, params: ControllerParams, limits: JointLimits, *, name: str | None = None):
-        self.velocities: dict[str, HandVelocityPredictor] = {}
+        self.speeds = HumanSpeeds(params)
         super().__init__(params, limits, name=name)
 
     def reset(self) -> None:
         super().reset()
-        self.velocities = {}
-
-    def _velocity(self, name: str, position: Vec3, stamp_s: float) -> Vec3:
-        """v (m/s) of the tracked point ``name`` from its accepted samples."""
-        est = self.velocities.get(name)
-        if est is None:
-            est = self.velocities[name] = HandVelocityPredictor(self.params)
-        est.predict(position, stamp_s)
-        return est.velocity_mps
-
-    def _human_speeds(self, state: ControlState, hand: Vec3) -> dict[str, Vec3]:
-        speeds = {"hand": self._velocity("hand", hand, self.gate.stamp_s)}
-        for pt in state.human_points:
-            if pt.name != "hand" and pt.valid and finite(pt.position_in_base):
-                speeds[pt.name] = self._velocity(pt.name, v3(pt.position_in_base), pt.stamp_s)
-        return speeds
+        self.speeds.reset()
 
     def step(self, state: ControlState) -> ControlOutput:
         p = self.params
         t = state.t_s
         inputs = self.checked_inputs(state)
         if inputs is None:
-            self.velocities = {}
+            self.speeds.reset()
             return self.protective_stop(t)
         hand, tcp, q_list = inputs
-        speeds = self._human_speeds(state, hand)
+        speeds = self.speeds.all(state, hand, self.gate.stamp_s)
         v = position_velocity(
             position_error(tcp, state.goal_in_base), state.goal_velocity_in_base, p
         )
