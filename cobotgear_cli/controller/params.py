@@ -13,6 +13,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from cobotgear_cli.controller.arm_params import ArmParams
+from cobotgear_cli.controller.cbf_params import CbfParams
 
 BlendForm = Literal["exp_rate", "exp_rate_shifted", "exp_length"]
 TanhForm = Literal["elementwise", "norm"]
@@ -151,6 +152,7 @@ class ControllerParams(BaseModel):
         0.04, ge=0.0, le=1.0, description="ssm: separation = d_RO minus this (hand radius)"
     )
     arm: ArmParams = Field(default_factory=lambda: ArmParams())
+    cbf: CbfParams = Field(default_factory=lambda: CbfParams())
     dls_w0: float = Field(
         0.01, gt=0.0, le=1.0, description="manipulability below which damping starts"
     )

@@ -7,6 +7,7 @@ from collections.abc import Callable
 
 from cobotgear_cli.controller.arm import CobotGearArmController
 from cobotgear_cli.controller.base import SafeController
+from cobotgear_cli.controller.cbf import CbfController
 from cobotgear_cli.controller.cobotgear import CobotGearController
 from cobotgear_cli.controller.none import PositionOnlyController
 from cobotgear_cli.controller.params import ControllerParams
@@ -41,6 +42,7 @@ CONTROLLERS: dict[str, Factory] = {
     "cobotgear-arm": _plain(CobotGearArmController),
     "ssm": _plain(TrackedSsmController),
     "ssm-iso13855": _plain(SsmController),
+    "cbf": _plain(CbfController),
 }
 
 #: The controller names, in the order of the comparison tables.

@@ -34,7 +34,7 @@ def test_config_show_prints_effective_toml():
         (
             ["--controller", "foo"],
             "choose from none, apf, cobotgear, cobotgear-velocity, cobotgear-arm, ssm, "
-            "ssm-iso13855",
+            "ssm-iso13855, cbf",
         ),
         (["--set", "task.goal=[3.0,0.0,0.7]"], "not reachable"),
         (["--set", 'task.start="x"'], "task.start"),

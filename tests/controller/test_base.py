@@ -146,6 +146,7 @@ def test_the_base_is_abstract_and_the_registry_names_every_controller():
         "cobotgear-arm",
         "ssm",
         "ssm-iso13855",
+        "cbf",
     )
     for name in CONTROLLER_NAMES:
         c = make_controller(ControllerParams(kind=name), LIMITS)

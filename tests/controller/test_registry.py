@@ -14,6 +14,7 @@ def test_registry_names():
         "cobotgear-arm",
         "ssm",
         "ssm-iso13855",
+        "cbf",
     }
     for name in CONTROLLERS:
         c = make_controller(ControllerParams(kind=name), LIMITS)

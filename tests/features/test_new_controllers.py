@@ -54,6 +54,20 @@ def test_point_jacobians_only_for_the_controller_that_asks():
     limits = UR10Model().limits
     asks = {
         name: wants_point_jacobians(make_controller(ControllerParams(kind=name), limits))
-        for name in ("none", "cobotgear", "ssm", "cobotgear-arm")
+        for name in ("none", "cobotgear", "ssm", "cobotgear-arm", "cbf")
     }
-    assert asks == {"none": False, "cobotgear": False, "ssm": True, "cobotgear-arm": True}
+    assert asks == {
+        "none": False,
+        "cobotgear": False,
+        "ssm": True,
+        "cobotgear-arm": True,
+        "cbf": True,
+    }
+
+
+def test_cbf_passes_a_resting_hand_and_keeps_its_distance():
+    out, cfg = run("cbf", "in_path")
+    assert out.progress.reached_goal and out.contacts.events == 0
+    # the barrier keeps d_s = 2 cm of surface distance (to the measured hand; 5 mm slack
+    # for the tracker noise and one control period)
+    assert out.trace["clearance"].min() > cfg.controller.cbf.safety_m - 0.005
