@@ -72,6 +72,39 @@ def nearest_body(
     return best
 
 
+class LinkContact(NamedTuple):
+    """The nearest pair between a link capsule and a human body."""
+
+    body: HumanBody
+    human_point: np.ndarray  #: on the body's axis, m
+    robot_point: np.ndarray  #: on the link's axis, m
+    jacobian: np.ndarray  #: 3x6 at ``robot_point``, m/rad
+    surface_m: float  #: axis distance minus both radii, m
+
+
+def closest_pair(cp: PointJacobian, body: HumanBody) -> LinkContact:
+    """The nearest points of a link capsule and a body (two alternating projections:
+    exact for a point body, within millimetres for two segments)."""
+    guess = body.start if body.end is None else 0.5 * (body.start + body.end)
+    p, jac = cp.nearest(guess)
+    h = closest_on_body(p, body)
+    if body.end is not None:
+        p, jac = cp.nearest(h)
+        h = closest_on_body(p, body)
+    surface = float(np.linalg.norm(h - p)) - body.radius_m - cp.radius_m
+    return LinkContact(body, h, p, jac, surface)
+
+
+def nearest_contact(cp: PointJacobian, bodies: Sequence[HumanBody]) -> LinkContact | None:
+    """The body nearest to the link ``cp`` (surface distance), or None without bodies."""
+    best = None
+    for body in bodies:
+        c = closest_pair(cp, body)
+        if best is None or c.surface_m < best.surface_m:
+            best = c
+    return best
+
+
 def retreat_speed(rho_m: float, d_at_m: float, p: ArmParams, rho_min_m: float) -> float:
     """u = min(u_max, k_arm (1/rho^2 - 1/d_AT^2)) (m/s) for rho < d_AT, else 0."""
     if rho_m >= d_at_m:
@@ -100,24 +133,19 @@ def repulsion_rows(
     (J_i dq_task) would approach it faster than -u_i allows."""
     rows = []
     for cp in points:
-        found = nearest_body(cp.position_in_base, bodies)
-        if found is None:
+        c = nearest_contact(cp, bodies)
+        if c is None or not c.surface_m < d_at_m:
             continue
-        body, h, surface = found
-        rho = surface - cp.radius_m
-        if rho >= d_at_m:
-            continue
-        x = h - cp.position_in_base
+        x = c.human_point - c.robot_point
         dist = float(np.linalg.norm(x))
-        if dist < 1e-9:
+        if not dist > 1e-9:
             continue
         n = x / dist
-        row = n @ cp.jacobian_in_base
-        u = retreat_speed(rho, d_at_m, p, rho_min_m)
+        row = n @ c.jacobian
+        u = retreat_speed(c.surface_m, d_at_m, p, rho_min_m)
         if float(row @ dq_task) > -u:  # the task alone would approach faster than allowed
-            rows.append(
-                RepulsionRow(cp.name, body.name, n, rho, u, row_weight(rho, d_at_m, p), row)
-            )
+            w = row_weight(c.surface_m, d_at_m, p)
+            rows.append(RepulsionRow(cp.name, c.body.name, n, c.surface_m, u, w, row))
     return rows
 
 

@@ -29,7 +29,7 @@ import numpy as np
 import quadprog
 
 from cobotgear_cli.controller.arm import human_bodies
-from cobotgear_cli.controller.arm_law import closest_on_body
+from cobotgear_cli.controller.arm_law import nearest_contact
 from cobotgear_cli.controller.base import SafeController
 from cobotgear_cli.controller.human_speeds import HumanSpeeds
 from cobotgear_cli.controller.joint_mapping import limit_margin_scale
@@ -49,21 +49,18 @@ def barrier_rows(
     c = params.cbf
     rows, bounds = [], []
     for cp in points:
-        p = cp.position_in_base
-        best = None
-        for body in bodies:
-            h = closest_on_body(p, body)
-            dist = float(np.linalg.norm(h - p))
-            rho = dist - body.radius_m - cp.radius_m
-            if dist > 1e-9 and (best is None or rho < best[0]):
-                best = (rho, (h - p) / dist, body)
-        if best is None or not best[0] < c.influence_m:
+        hit = nearest_contact(cp, bodies)
+        if hit is None or not hit.surface_m < c.influence_m:
             continue
-        rho, n, body = best
-        ends = body.ends or (body.name,)
+        x = hit.human_point - hit.robot_point
+        dist = float(np.linalg.norm(x))
+        if not dist > 1e-9:
+            continue
+        n = x / dist
+        ends = hit.body.ends or (hit.body.name,)
         approach = min(float(n @ np.asarray(speeds.get(e, ZERO))) for e in ends)
-        rows.append(n @ cp.jacobian_in_base)
-        bounds.append(c.gamma_per_s * (rho - c.safety_m) + approach)
+        rows.append(n @ hit.jacobian)
+        bounds.append(c.gamma_per_s * (hit.surface_m - c.safety_m) + approach)
     if not rows:
         return np.zeros((0, 6)), np.zeros(0)
     return np.array(rows), np.array(bounds)

@@ -34,7 +34,7 @@ from typing import ClassVar
 import numpy as np
 
 from cobotgear_cli.controller.arm import human_bodies
-from cobotgear_cli.controller.arm_law import closest_on_body
+from cobotgear_cli.controller.arm_law import closest_pair
 from cobotgear_cli.controller.base import SafeController
 from cobotgear_cli.controller.human_speeds import HumanSpeeds
 from cobotgear_cli.controller.modes import Mode
@@ -137,18 +137,15 @@ class TrackedSsmController(SafeController):
         bodies = human_bodies(state, hand, p.ssm_separation_offset_m)
         factor = 1.0
         for cp in points:
-            pos = cp.position_in_base
-            v_r = float(np.linalg.norm(cp.jacobian_in_base @ dq))
             for body in bodies:
-                h = closest_on_body(pos, body)
-                sep = float(np.linalg.norm(h - pos)) - body.radius_m - cp.radius_m
+                c = closest_pair(cp, body)
+                v_r = float(np.linalg.norm(c.jacobian @ dq))
                 ends = body.ends or (body.name,)
+                hp, rp = v3(c.human_point), v3(c.robot_point)
                 v_h = max(
-                    (directed_human_speed(speeds.get(e, ZERO), v3(h), v3(pos)) for e in ends),
+                    (directed_human_speed(speeds.get(e, ZERO), hp, rp) for e in ends),
                     default=0.0,
                 )
-                k = speed_scale(v_r, allowed_speed_measured(sep, v_h, p.ssm))
-                if not math.isfinite(k):
-                    k = 0.0
-                factor = min(factor, k)
+                k = speed_scale(v_r, allowed_speed_measured(c.surface_m, v_h, p.ssm))
+                factor = min(factor, k if math.isfinite(k) else 0.0)
         return factor

@@ -51,13 +51,28 @@ class TrackedSegment:
 
 @dataclass(frozen=True, slots=True)
 class PointJacobian:
-    """A control point on the robot: its position (m, base frame) and its 3x6 linear
-    Jacobian (m/rad, base frame, at the point); ``radius_m`` is the link's radius there."""
+    """A control point on the robot, or a link capsule from it to ``end_position_in_base``:
+    positions (m, base frame), 3x6 linear Jacobians (m/rad, base frame, at the point) and
+    the link's radius (m). Both ends of a capsule lie on one rigid body, so the Jacobian of
+    a point between them is the linear interpolation of the two (``at``)."""
 
     name: str
     position_in_base: np.ndarray
     jacobian_in_base: np.ndarray
     radius_m: float = 0.0
+    end_position_in_base: np.ndarray | None = None
+    end_jacobian_in_base: np.ndarray | None = None
+
+    def nearest(self, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(position, 3x6 Jacobian) of the point of the capsule axis nearest ``target``."""
+        if self.end_position_in_base is None or self.end_jacobian_in_base is None:
+            return self.position_in_base, self.jacobian_in_base
+        ab = self.end_position_in_base - self.position_in_base
+        denom = float(ab @ ab)
+        s = 0.0 if denom <= 1e-18 else float((target - self.position_in_base) @ ab) / denom
+        s = min(1.0, max(0.0, s)) if s == s else 0.0
+        pos = self.position_in_base + s * ab
+        return pos, (1.0 - s) * self.jacobian_in_base + s * self.end_jacobian_in_base
 
 
 class TcpKinematics(Protocol):

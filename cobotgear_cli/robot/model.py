@@ -23,18 +23,19 @@ from cobotgear_cli.robot.urdf import ur10_urdf
 UR10_SPEED_LIMITS_RADPS = np.array([2.0944, 2.0944, 3.1416, 3.1416, 3.1416, 3.1416])
 #: Elbow-up, tool-down seed for inverse kinematics (rad); its pan angle is re-aimed.
 ELBOW_UP_SEED_RAD = np.array([0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0])
-#: Control points of ``cobotgear-arm``: (name, parent joint, offset in the joint frame m,
-#: link radius m). The offsets follow the URDF's joint placements (upper arm 0.612 m and
-#: forearm 0.5723 m along the joint z axes); the radii are approximate UR10 tube radii
-#: (upper arm and elbow 75 mm, forearm 60 mm, wrists 50 mm; UR10 technical drawing,
-#: unverified). ``tool_mid`` and ``tcp`` are added from the tool offset.
-ARM_CONTROL_POINTS: tuple[tuple[str, str, tuple[float, float, float], float], ...] = (
-    ("upper_arm_mid", "shoulder_lift_joint", (0.0, 0.0, 0.306), 0.075),
-    ("elbow", "elbow_joint", (0.0, 0.0, 0.0), 0.075),
-    ("forearm_mid", "elbow_joint", (0.0, 0.0, 0.28615), 0.06),
-    ("wrist_1", "wrist_1_joint", (0.0, 0.0, 0.0), 0.05),
-    ("wrist_2", "wrist_2_joint", (0.0, 0.0, 0.0), 0.05),
-    ("wrist_3", "wrist_3_joint", (0.0, 0.0, 0.0), 0.05),
+#: The arm's links as capsules for ``cobotgear-arm``, ``ssm`` and ``cbf``: (name, parent
+#: joint, start and end in the joint frame m, radius m). The segments follow the URDF's
+#: joint placements (upper arm 0.612 m, elbow offset 0.1719 m, forearm 0.5723 m, wrist
+#: offsets 0.1149, 0.1157, 0.0922 m); the radii are fitted so that the capsule distance
+#: does not exceed PyBullet's mesh distance by more than about a centimetre (docs/controllers.md).
+#: The tool (tool0 to the TCP, radius ``robot.tool_radius_m``) is added from the offset.
+ARM_LINKS: tuple[tuple[str, str, tuple[float, ...], tuple[float, ...], float], ...] = (
+    ("upper_arm", "shoulder_lift_joint", (0.0, 0.0, 0.0), (0.0, 0.0, 0.612), 0.09),
+    ("elbow", "shoulder_lift_joint", (0.0, 0.0, 0.612), (0.0, -0.1719, 0.612), 0.08),
+    ("forearm", "elbow_joint", (0.0, 0.0, 0.0), (0.0, 0.0, 0.5723), 0.07),
+    ("wrist_1", "wrist_1_joint", (0.0, 0.0, 0.0), (0.0, 0.1149, 0.0), 0.06),
+    ("wrist_2", "wrist_2_joint", (0.0, 0.0, 0.0), (0.0, 0.0, 0.1157), 0.06),
+    ("wrist_3", "wrist_3_joint", (0.0, 0.0, 0.0), (0.0, 0.0922, 0.0), 0.06),
 )
 JOINT_NAMES = (
     "shoulder_pan_joint",
@@ -112,51 +113,55 @@ class UR10Model:
 
     def _add_control_points(
         self, tool0_frame: pin.Frame, tool0: int, tcp_offset: pin.SE3
-    ) -> tuple[tuple[str, int, float], ...]:
-        """Add an OP frame per control point; (name, frame id, link radius m)."""
+    ) -> tuple[tuple[str, int, int, float], ...]:
+        """Add two OP frames per link capsule; (name, start frame, end frame, radius m)."""
         m = self.model
-        points = []
-        for name, joint, offset, radius in ARM_CONTROL_POINTS:
+        links = []
+        for name, joint, start, end, radius in ARM_LINKS:
             jid = m.getJointId(joint)
-            place = pin.SE3(np.eye(3), np.asarray(offset, dtype=float))
-            fid = m.addFrame(pin.Frame(f"cp_{name}", jid, 0, place, pin.FrameType.OP_FRAME))
-            points.append((name, fid, radius))
-        half = pin.SE3(np.eye(3), 0.5 * tcp_offset.translation)
-        fid = m.addFrame(
-            pin.Frame(
-                "cp_tool_mid",
-                tool0_frame.parentJoint,
-                tool0,
-                tool0_frame.placement * half,
-                pin.FrameType.OP_FRAME,
-            )
-        )
-        points.append(("tool_mid", fid, 0.0))
-        points.append(("tcp", self.tcp_frame, 0.0))
-        return tuple(points)
+            ids = [
+                m.addFrame(
+                    pin.Frame(
+                        f"cp_{name}_{tag}",
+                        jid,
+                        0,
+                        pin.SE3(np.eye(3), np.asarray(x, dtype=float)),
+                        pin.FrameType.OP_FRAME,
+                    )
+                )
+                for tag, x in (("a", start), ("b", end))
+            ]
+            links.append((name, ids[0], ids[1], radius))
+        links.append(("tool", tool0, self.tcp_frame, 0.0))
+        return tuple(links)
 
     @property
-    def control_point_names(self) -> tuple[str, ...]:
-        return tuple(name for name, _, _ in self._control_points)
+    def control_link_names(self) -> tuple[str, ...]:
+        return tuple(name for name, _, _, _ in self._control_points)
 
     def point_jacobians(
         self, q: np.ndarray, tool_radius_m: float = 0.0
     ) -> tuple[PointJacobian, ...]:
-        """Position (m) and 3x6 linear Jacobian (m/rad) of every control point, base frame
-        (pinocchio LOCAL_WORLD_ALIGNED at the point, rotated into ``base``). The tool's
-        points get ``tool_radius_m``."""
+        """Every link capsule: the positions (m) and 3x6 linear Jacobians (m/rad) of both
+        ends, base frame (pinocchio LOCAL_WORLD_ALIGNED at the point, rotated into
+        ``base``). The tool gets ``tool_radius_m``."""
         m, d = self.model, self.data
         pin.computeJointJacobians(m, d, q)
         pin.updateFramePlacements(m, d)
         out = []
-        for name, fid, radius in self._control_points:
-            jac = pin.getFrameJacobian(m, d, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+        for name, fa, fb, radius in self._control_points:
+            ends = []
+            for fid in (fa, fb):
+                jac = pin.getFrameJacobian(m, d, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+                ends.append((self.world_to_base(d.oMf[fid].translation), self._r_bw @ jac))
             out.append(
                 PointJacobian(
                     name,
-                    self.world_to_base(d.oMf[fid].translation),
-                    self._r_bw @ jac,
+                    ends[0][0],
+                    ends[0][1],
                     radius if radius > 0.0 else tool_radius_m,
+                    ends[1][0],
+                    ends[1][1],
                 )
             )
         return tuple(out)

@@ -41,39 +41,48 @@ def task(q):
     return k.jacobian_in_base, twist, damped_least_squares(k.jacobian_in_base, twist, 0.0)
 
 
+def middle(cp):
+    """Position and Jacobian of the middle of a link capsule."""
+    return cp.nearest(0.5 * (cp.position_in_base + cp.end_position_in_base))
+
+
 def human_in_the_way(cp, dq_task, rho_m):
-    """A hand sphere (4 cm) where the point's task motion goes, rho_m from its surface."""
-    v = cp.jacobian_in_base @ dq_task
+    """A hand sphere (4 cm) where the middle of the link moves with the task, rho_m from
+    the link surface (perpendicular to the axis, so the middle is the nearest point)."""
+    pos, jac = middle(cp)
+    v = jac @ dq_task
+    axis = cp.end_position_in_base - cp.position_in_base
+    axis = axis / np.linalg.norm(axis)
+    v = v - axis * (v @ axis)
     d = v / np.linalg.norm(v)
     r = 0.04
-    return HumanBody("hand", cp.position_in_base + d * (rho_m + cp.radius_m + r), None, r)
+    return HumanBody("hand", pos + d * (rho_m + cp.radius_m + r), None, r)
 
 
 def test_repulsion_pushes_every_control_point_away_from_its_human_point():
     jac, twist, dq_task = task(Q0)
     for cp in MODEL.point_jacobians(Q0, 0.0175):
-        if np.linalg.norm(cp.jacobian_in_base @ dq_task) < 1e-3:
-            continue  # a point the task does not move
         body = human_in_the_way(cp, dq_task, 0.03)
         rows = repulsion_rows([cp], [body], dq_task, P.d_at, P.arm, P.rho_min_m)
         assert len(rows) == 1 and rows[0].point == cp.name
-        n = rows[0].n
-        before = float(n @ cp.jacobian_in_base @ dq_task)
+        assert np.isclose(rows[0].rho_m, 0.03)
+        row = rows[0].row  # n^T J at the link's nearest point
+        before = float(row @ dq_task)
         assert before > 0.0  # negative control: the task alone approaches the human point
-        after_w = float(n @ cp.jacobian_in_base @ combine_weighted(jac, twist, rows, 0.1, 0.0))
-        assert after_w < 0.0, cp.name  # the weighted law moves the point away
-        if cp.name != "tcp":  # the TCP's own row has no room in its position task's null space
-            dq_n = combine_null_space(jac, twist, rows, P.arm.orientation_weight, 0.0)[0]
-            assert float(n @ cp.jacobian_in_base @ dq_n) < before - 1e-4, cp.name
+        after_w = float(row @ combine_weighted(jac, twist, rows, 0.1, 0.0))
+        assert after_w < 0.0, cp.name  # the weighted law moves the link away
+        dq_n = combine_null_space(jac, twist, rows, P.arm.orientation_weight, 0.0)[0]
+        assert float(row @ dq_n) < before - 1e-4, cp.name  # the null space helps too
 
 
 def test_rows_are_inequalities_and_stay_inside_d_at():
     _, _, dq_task = task(Q0)
     cp = {p.name: p for p in MODEL.point_jacobians(Q0)}["wrist_2"]
     body = human_in_the_way(cp, dq_task, 0.15)
-    assert len(repulsion_rows([cp], [body], dq_task, P.d_at, P.arm, P.rho_min_m)) == 1
+    rows = repulsion_rows([cp], [body], dq_task, P.d_at, P.arm, P.rho_min_m)
+    assert len(rows) == 1
     # the same point with the task moving it away faster than u (0.01 m/s here): no row
-    assert np.linalg.norm(cp.jacobian_in_base @ dq_task) > retreat_speed(0.15, 0.2, P.arm, 0.01)
+    assert rows[0].row @ dq_task > retreat_speed(0.15, 0.2, P.arm, 0.01)
     assert repulsion_rows([cp], [body], -dq_task, P.d_at, P.arm, P.rho_min_m) == []
     # beyond d_AT: no row
     far = human_in_the_way(cp, dq_task, P.d_at + 0.01)
@@ -83,7 +92,7 @@ def test_rows_are_inequalities_and_stay_inside_d_at():
 def test_null_space_term_leaves_the_tcp_velocity_unchanged():
     jac, twist, dq_task = task(Q0)
     pts = MODEL.point_jacobians(Q0, 0.0175)
-    cp = {p.name: p for p in pts}["forearm_mid"]
+    cp = {p.name: p for p in pts}["forearm"]
     rows = repulsion_rows(pts, [human_in_the_way(cp, dq_task, 0.02)], dq_task, 0.2, P.arm, 0.01)
     assert rows
     dq, dq1 = combine_null_space(jac, twist, rows, P.arm.orientation_weight, 0.0)
@@ -124,12 +133,13 @@ def test_a_hand_at_the_elbow_changes_the_command_and_moves_the_elbow_away():
     elbow = pts["elbow"]
     _, _, dq_task = task(Q0)
     hand = human_in_the_way(elbow, dq_task, 0.03).start
+    e_pos, e_jac = middle(elbow)
     arm = make_controller(ControllerParams(kind="cobotgear-arm"), LIMITS)
     paper = make_controller(ControllerParams(kind="cobotgear"), LIMITS)
     a, b = arm.step(arm_state(Q0, hand)), paper.step(arm_state(Q0, hand))
     assert any(r.point == "elbow" for r in arm.last_rows)
-    n = (hand - elbow.position_in_base) / np.linalg.norm(hand - elbow.position_in_base)
-    assert n @ elbow.jacobian_in_base @ a.dq_radps < n @ elbow.jacobian_in_base @ b.dq_radps
+    n = (hand - e_pos) / np.linalg.norm(hand - e_pos)
+    assert n @ e_jac @ a.dq_radps < n @ e_jac @ b.dq_radps
     assert np.all(np.abs(a.dq_radps) <= LIMITS.speed_radps)
     # without point Jacobians in the state it falls back to the paper's law
     c = make_controller(ControllerParams(kind="cobotgear-arm"), LIMITS)
@@ -139,7 +149,7 @@ def test_a_hand_at_the_elbow_changes_the_command_and_moves_the_elbow_away():
 def test_tracked_points_and_segments_are_watched():
     pts = {p.name: p for p in MODEL.point_jacobians(Q0)}
     _, _, dq_task = task(Q0)
-    elbow_h = human_in_the_way(pts["forearm_mid"], dq_task, 0.02).start
+    elbow_h = human_in_the_way(pts["forearm"], dq_task, 0.02).start
     far_hand = (0.0, -1.5, 0.7)
     humans = (
         TrackedPoint("hand", np.array(far_hand), 0.0, True, 0.04),
@@ -165,7 +175,7 @@ def test_non_finite_point_kinematics_give_a_finite_command():
     bad = tuple(dataclasses.replace(p, jacobian_in_base=np.full((3, 6), np.nan)) for p in pts)
     nan_pos = tuple(dataclasses.replace(p, position_in_base=np.full(3, np.nan)) for p in pts)
     elbow = {p.name: p for p in pts}["elbow"]
-    hand = elbow.position_in_base + np.array([0.0, 0.0, 0.12])
+    hand = elbow.position_in_base + np.array([0.0, 0.0, 0.15])
     for points in (bad, nan_pos):
         s = arm_state(Q0, hand)
         s = dataclasses.replace(s, robot=dataclasses.replace(s.robot, point_jacobians=points))

@@ -86,7 +86,7 @@ def test_a_hand_at_a_link_slows_ssm_when_it_sees_the_arm():
     k = MODEL.kinematics(Q0)
     pts = MODEL.point_jacobians(Q0, 0.0175)
     elbow = {p.name: p for p in pts}["elbow"]
-    hand = elbow.position_in_base + np.array([0.0, 0.0, 0.075 + 0.04 + 0.02])  # 2 cm gap
+    hand = elbow.position_in_base + np.array([0.0, 0.0, elbow.radius_m + 0.04 + 0.02])  # 2 cm
     assert np.linalg.norm(hand - k.tcp_in_base) > 0.5  # far from the TCP
     s = make_state(Q0, np.zeros(6), hand)
     whole = ControlState(
