@@ -133,6 +133,10 @@ class UR10Model:
             ]
             links.append((name, ids[0], ids[1], radius))
         links.append(("tool", tool0, self.tcp_frame, 0.0))
+        #: both end frames of every link, and which joint columns move each (joints 1..6)
+        self._frame_ids = [fid for _, fa, fb, _ in links for fid in (fa, fb)]
+        moved = [int(m.frames[f].parentJoint) for f in self._frame_ids]
+        self._column_mask = np.array([[np.arange(6) < k] for k in moved], dtype=float)
         return tuple(links)
 
     @property
@@ -146,24 +150,22 @@ class UR10Model:
         ends, base frame (pinocchio LOCAL_WORLD_ALIGNED at the point, rotated into
         ``base``). The tool gets ``tool_radius_m``."""
         m, d = self.model, self.data
-        pin.computeJointJacobians(m, d, q)
+        jac = pin.computeJointJacobians(m, d, q)  # 6 x 6, WORLD: twists at the world origin
         pin.updateFramePlacements(m, d)
+        placements = d.oMf
+        pos = np.array([placements[f].translation for f in self._frame_ids])  # (n, 3)
+        # v_p = v_0 + omega x p, so J_p = J_v - [p]x J_w for the joints that move the frame
+        skew = np.zeros((len(pos), 3, 3))
+        skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -pos[:, 2], pos[:, 1], -pos[:, 0]
+        skew[:, 1, 0], skew[:, 2, 0], skew[:, 2, 1] = pos[:, 2], -pos[:, 1], pos[:, 0]
+        j_all = (jac[:3] - skew @ jac[3:]) * self._column_mask  # (n, 3, 6)
+        j_all = self._r_bw @ j_all
+        p_all = (pos - self._t_wb) @ self._r_bw.T
         out = []
-        for name, fa, fb, radius in self._control_points:
-            ends = []
-            for fid in (fa, fb):
-                jac = pin.getFrameJacobian(m, d, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
-                ends.append((self.world_to_base(d.oMf[fid].translation), self._r_bw @ jac))
-            out.append(
-                PointJacobian(
-                    name,
-                    ends[0][0],
-                    ends[0][1],
-                    radius if radius > 0.0 else tool_radius_m,
-                    ends[1][0],
-                    ends[1][1],
-                )
-            )
+        for k, (name, _, _, radius) in enumerate(self._control_points):
+            a, b = 2 * k, 2 * k + 1
+            r = radius if radius > 0.0 else tool_radius_m
+            out.append(PointJacobian(name, p_all[a], j_all[a], r, p_all[b], j_all[b]))
         return tuple(out)
 
     # -- frames -----------------------------------------------------------------------
