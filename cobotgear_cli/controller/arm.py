@@ -5,12 +5,11 @@ tick:
 
 1. the TCP linear velocity v comes from the paper's controller (``controller/cobotgear.py``
    run inside, unchanged: position control, type-1/type-2 avoidance, blend, free drive);
-2. the control points of the links and the tool (``robot/model.py``'s
-   ``ARM_CONTROL_POINTS``, tool midpoint, TCP) each take their nearest human body: the
-   tracked points of ``state.human_points`` and ``state.human_segments``, or the gated
-   hand alone when no other point is given;
-3. each point within d_AT whose task motion would approach its body too fast adds the
-   radial repulsion row of ``controller/arm_law.py``;
+2. the link capsules of the arm and the tool (``robot/model.py``'s ``ARM_LINKS``) each
+   take their nearest human body: the tracked points of ``state.human_points`` and
+   ``state.human_segments``, or the gated hand alone when no other point is given;
+3. each link within d_AT whose task motion would approach its body too fast adds the
+   radial repulsion row of ``controller/arm_law.py`` at its nearest point;
 4. the rows join the TCP twist (v, orientation hold) by weighted damped least squares
    (``arm.combine = "weighted"``) or in the null space of the TCP position task
    (``"null_space"``), then the shared slowing (singularity, joint-limit margin, joint

@@ -2,15 +2,16 @@
 combination with the TCP task (docs/controllers.md, "Whole-arm law").
 
 With the joint speeds qdot (rad/s), the TCP twist task J qdot = t (6 rows: the linear
-velocity from the paper's law and the orientation hold), and for each control point i
-(position p_i, 3x6 Jacobian J_i, both base frame) the nearest human point h_i, the unit
+velocity from the paper's law and the orientation hold), and for each link capsule i its
+nearest pair with a human body (p_i on the link axis with its 3x6 Jacobian J_i, h_i on the
+body, base frame), the unit
 vector n_i = (h_i - p_i) / |h_i - p_i| and the surface distance
 rho_i = |h_i - p_i| - r_link,i - r_human,i (m), a point inside d_AT gets one scalar row
 
     n_i^T J_i qdot = -u_i,  u_i = min(u_max, k_arm (1/rho_i^2 - 1/d_AT^2))   (m/s)
 
 (retreat along n_i), weight w_i = w_max (1 - rho_i/d_AT)^2, but only when the task motion
-alone would bring the point closer than that (n_i^T J_i qdot_task > -u_i): the rows are
+alone would bring the link closer than that (n_i^T J_i qdot_task > -u_i): the rows are
 the radial part of the paper's eq. (4) at that point, active as inequalities.
 """
 
