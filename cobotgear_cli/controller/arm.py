@@ -34,6 +34,7 @@ from cobotgear_cli.controller.arm_law import (
 )
 from cobotgear_cli.controller.base import SafeController
 from cobotgear_cli.controller.cobotgear import CobotGearController
+from cobotgear_cli.controller.human_speeds import HumanSpeeds
 from cobotgear_cli.controller.joint_mapping import (
     damped_least_squares,
     damping,
@@ -77,6 +78,7 @@ class CobotGearArmController(SafeController):
 
     def __init__(self, params: ControllerParams, limits: JointLimits, *, name: str | None = None):
         self.inner = CobotGearController(params, limits, name="cobotgear")
+        self.speeds = HumanSpeeds(params)
         #: the rows of the last tick (for tests and traces)
         self.last_rows: list = []
         super().__init__(params, limits, name=name)
@@ -84,6 +86,7 @@ class CobotGearArmController(SafeController):
     def reset(self) -> None:
         super().reset()
         self.inner.reset()
+        self.speeds.reset()
         self.last_rows = []
 
     def step(self, state: ControlState) -> ControlOutput:
@@ -92,6 +95,7 @@ class CobotGearArmController(SafeController):
         out = self.inner.step(state)
         if inputs is None or out.mode is Mode.PROTECTIVE_STOP:
             self.last_rows = []
+            self.speeds.reset()
             return self.protective_stop(t)
         if out.torque_mode:
             self.last_rows = []
@@ -132,7 +136,8 @@ class CobotGearArmController(SafeController):
         lam2 = damping(w, p.dls_lambda_max, p.dls_w0) if math.isfinite(w) else p.dls_lambda_max**2
         dq_task = damped_least_squares(jac, twist.copy(), lam2)
         bodies = human_bodies(state, hand, p.arm.hand_radius_m)
-        rows = repulsion_rows(points, bodies, dq_task, p.d_at, p.arm, p.rho_min_m)
+        speeds = self.speeds.all(state, hand, self.gate.stamp_s) if p.arm.match_approach else None
+        rows = repulsion_rows(points, bodies, dq_task, p.d_at, p.arm, p.rho_min_m, speeds)
         self.last_rows = rows
         if not rows:
             dq = dq_task

@@ -10,7 +10,8 @@ rho_i = |h_i - p_i| - r_link,i - r_human,i (m), a point inside d_AT gets one sca
 
     n_i^T J_i qdot = -u_i,  u_i = min(u_max, k_arm (1/rho_i^2 - 1/d_AT^2))   (m/s)
 
-(retreat along n_i), weight w_i = w_max (1 - rho_i/d_AT)^2, but only when the task motion
+(retreat along n_i; plus the body's measured approach speed max(0, -n_i^T v_O) when
+``arm.match_approach``), weight w_i = w_max (1 - rho_i/d_AT)^2, but only when the task motion
 alone would bring the link closer than that (n_i^T J_i qdot_task > -u_i): the rows are
 the radial part of the paper's eq. (4) at that point, active as inequalities.
 """
@@ -129,9 +130,12 @@ def repulsion_rows(
     d_at_m: float,
     p: ArmParams,
     rho_min_m: float,
+    speeds: dict[str, Sequence[float]] | None = None,
 ) -> list[RepulsionRow]:
-    """The active rows: control points within d_AT of a human body whose task motion
-    (J_i dq_task) would approach it faster than -u_i allows."""
+    """The active rows: links within d_AT of a human body whose task motion (J_i dq_task)
+    would approach it faster than -u_i allows. With ``speeds`` (m/s per tracked point
+    name), u_i also gains the body's approach speed max(0, -n_i . v_O) (a segment: its
+    faster end), so the link backs off at least as fast as the body comes."""
     rows = []
     for cp in points:
         c = nearest_contact(cp, bodies)
@@ -144,6 +148,9 @@ def repulsion_rows(
         n = x / dist
         row = n @ c.jacobian
         u = retreat_speed(c.surface_m, d_at_m, p, rho_min_m)
+        if speeds:
+            ends = c.body.ends or (c.body.name,)
+            u += max(0.0, *(-float(n @ np.asarray(speeds.get(e, (0.0, 0.0, 0.0)))) for e in ends))
         if float(row @ dq_task) > -u:  # the task alone would approach faster than allowed
             w = row_weight(c.surface_m, d_at_m, p)
             rows.append(RepulsionRow(cp.name, c.body.name, n, c.surface_m, u, w, row))

@@ -39,6 +39,11 @@ class ArmParams(BaseModel):
         le=1.0,
         description="weight of the orientation-hold rows (they yield before the position)",
     )
+    match_approach: bool = Field(
+        True,
+        description="add the tracked body's measured approach speed to u_i (Flacco et al. "
+        "2012 use the obstacle velocity the same way)",
+    )
     hand_radius_m: float = Field(
         0.04, ge=0.0, le=0.3, description="radius of the hand sphere when only the hand is known"
     )

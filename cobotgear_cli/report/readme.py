@@ -72,7 +72,7 @@ the person (AntiLatency model) puts the brown cubes and black cylinders into the
 
 def _evaluation(md: str, episodes: int) -> str:
     return f"""
-## Monte Carlo evaluation (`cobotgear evaluate`): five controllers, paired episodes
+## Monte Carlo evaluation (`cobotgear evaluate`): every controller, paired episodes
 
 {episodes} randomized triangle episodes (random reaches into the shared area, a fifth
 at ISO 13855 worst-case speeds, random tracker noise and glitches), each faced by every

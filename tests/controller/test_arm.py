@@ -199,3 +199,20 @@ def test_the_stop_ramps_down_the_arm_command_itself():
     assert out.mode.value == "protective_stop"
     ratio = out.dq_radps / moving
     assert np.allclose(ratio, ratio[0]) and 0.0 < ratio[0] < 1.0  # same direction, slower
+
+
+def test_an_approaching_body_asks_for_a_faster_retreat():
+    _, _, dq_task = task(Q0)
+    cp = {p.name: p for p in MODEL.point_jacobians(Q0)}["forearm"]
+    body = human_in_the_way(cp, dq_task, 0.1)
+    n = (body.start - middle(cp)[0]) / np.linalg.norm(body.start - middle(cp)[0])
+
+    def retreat(v_body):
+        speeds = {"hand": tuple(v_body)}
+        rows = repulsion_rows([cp], [body], dq_task, P.d_at, P.arm, P.rho_min_m, speeds)
+        return rows[0].retreat_mps
+
+    still = retreat(np.zeros(3))
+    assert np.isclose(still, retreat_speed(0.1, P.d_at, P.arm, P.rho_min_m))
+    assert np.isclose(retreat(-0.8 * n), still + 0.8)  # coming at 0.8 m/s
+    assert np.isclose(retreat(0.8 * n), still)  # negative control: going away adds nothing
