@@ -118,7 +118,8 @@ class CobotGearController(SafeController):
         speed_r = norm(v_r)
         v_dir = v_r if speed_r > p.v_rest_mps else v_pc  # v_R undefined at rest (I5)
         cos_angle = self._cos_obstacle_angle(v_r, v_pc, n_ro)
-        if p.goal_first and norm(error) < d_ro:
+        dist_goal = norm(error)
+        if p.goal_first and dist_goal < d_ro:
             cos_angle = -1.0  # I23: the hand is not between the robot and its goal
 
         mode = self.selector.select(d_ro, cos_angle)  # Fig. 2
@@ -134,7 +135,6 @@ class CobotGearController(SafeController):
             self._senses = None
             v = v_pc
         else:
-            dist_goal = norm(error)
             n_rg = scale(error, -1.0 / dist_goal) if dist_goal > 1e-9 else ZERO
             imminent = mode is Mode.AVOID_TYPE1
             toward_base = self._toward_base(tcp)

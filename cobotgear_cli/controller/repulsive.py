@@ -6,6 +6,7 @@ Vectors are in the base frame. ``n_ro`` is the unit vector from the TCP to the o
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import NamedTuple
 
@@ -113,12 +114,11 @@ def horizontal_direction(
     falls back to the 3-D rule (degenerate).
     """
     n = v3(n_ro)
-    n_h = horizontal(n)
-    length = norm(n_h)
+    length = math.hypot(n[0], n[1])
     if length < 1e-6:
         return RotationalTerm(toward_base_perpendicular(n, toward_base), 1.0, True)
-    n_h = scale(n_h, 1.0 / length)
-    tangent = cross(n_h, _BASE_Z)  # unit: n_h is a horizontal unit vector
+    n_h = (n[0] / length, n[1] / length, 0.0)
+    tangent = (n_h[1], -n_h[0], 0.0)  # n_h x z, a unit vector
     if sense is None:
         base_h = horizontal(toward_base)
         printed = rotational_direction(horizontal(aux), n_h, base_h)
@@ -126,7 +126,7 @@ def horizontal_direction(
         if along == 0.0:  # head-on: the tangent signed toward the base (I4)
             along = dot(tangent, base_h)
         sense = 1.0 if along > 0.0 else -1.0
-    return RotationalTerm(scale(tangent, sense), sense, False)
+    return RotationalTerm((sense * tangent[0], sense * tangent[1], 0.0), sense, False)
 
 
 class RepulsiveForce(NamedTuple):
