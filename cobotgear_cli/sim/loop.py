@@ -17,6 +17,7 @@ import numpy as np
 
 from cobotgear_cli.controller import ControlState, Mode, RobotState
 from cobotgear_cli.controller.registry import make_controller
+from cobotgear_cli.sim.contacts import ContactMonitor
 from cobotgear_cli.sim.free_drive import Admittance
 from cobotgear_cli.sim.human import SegmentMotion, StaticHand
 from cobotgear_cli.sim.outcome import (
@@ -79,6 +80,9 @@ class _Episode:
         )
         self.push_impulse_ns = 0.0
         self._reset_world(q0)
+        self.contacts = ContactMonitor(
+            self.world, self.model, self.sim.physics_hz, cfg.controller.ssm
+        )
         self._init_task(opts.human_present)
         self.trace = TraceRecorder()
         self.tick_modes: list[str] = []
@@ -169,7 +173,7 @@ class _Episode:
                 self._free_drive_step(t, dt)
             self.world.step()
             if self.check_contacts:
-                self._count_contact()
+                self._count_contact(t + dt, step)
             if need_trace:
                 self._count_scene_contact()
             step += 1
@@ -244,12 +248,15 @@ class _Episode:
         clearance = self.world.clearance_m()
         self.check_contacts = clearance < self.margin
         contact = self.check_contacts and self.world.hand_in_contact()
+        v_tcp = self.kin.jacobian_in_base[:3] @ self.dq
+        period = self.sim.steps_per_trace / self.sim.physics_hz
+        self.contacts.ssm_sample(t, period, self.kin.tcp_in_base, v_tcp, self.world.free_drive)
         self.trace.record(
             t,
             self.mode.value,
             self.q,
             self.dq,
-            self.kin.jacobian_in_base[:3] @ self.dq,
+            v_tcp,
             self.kin.tcp_in_base,
             self.goal,
             self.true_hand,
@@ -267,8 +274,8 @@ class _Episode:
         dq = self.admittance.step(force, self.kin.jacobian_in_base, self.q, dt)
         self.world.free_drive_velocity(dq)
 
-    def _count_contact(self) -> None:
-        touching = self.world.hand_in_contact()
+    def _count_contact(self, t: float, step: int) -> None:
+        touching = self.contacts.step(t, step, self.world.free_drive)
         if touching:
             self.contact_steps += 1
             if not self.in_contact:
@@ -330,4 +337,6 @@ class _Episode:
             media=Media(tuple(self.frames), self.snap),
             tcp_offset=tuple(self.cfg.robot.tool_offset),
             faults_injected=getattr(self.tracker, "injected_ticks", 0),
+            contact_events=self.contacts.finish(),
+            ssm_violation_s=round(self.contacts.ssm_violation_s, 9),
         )

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from cobotgear_cli.analysis.pfl import ContactEvent
 from cobotgear_cli.config import ExperimentConfig, Placement
 from cobotgear_cli.sim.human import HandMotion
 from cobotgear_cli.sim.push import PushFn
@@ -94,3 +95,5 @@ class RunOutcome:
     media: Media
     tcp_offset: tuple[float, float, float]
     faults_injected: int = 0
+    contact_events: tuple[ContactEvent, ...] = ()  # per (robot body, human region) pair
+    ssm_violation_s: float = 0.0  # moving robot within S_p of the human (sim/contacts.py)

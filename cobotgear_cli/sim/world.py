@@ -71,6 +71,8 @@ class World:
             for j in range(pb.getNumJoints(self.robot, physicsClientId=c))
         }
         self.joints = [names[n] for n in JOINT_NAMES]
+        self._link_names = {j: n for n, j in links.items()}
+        self._link_names[-1] = pb.getBodyInfo(self.robot, physicsClientId=c)[0].decode()
         self.tool0_link = links["tool0"]
         self.tool_link: int | None = links.get(TOOL_LINK)
         self._efforts = list(spec.effort_limits_nm)
@@ -241,6 +243,19 @@ class World:
             self._advance_motors()
 
     # -- contact queries -----------------------------------------------------------------
+    @property
+    def human_regions(self) -> dict[int, str]:
+        """The human's bodies (PyBullet ids) and the ISO/TS 15066 region each stands for
+        (``analysis/pfl.py``)."""
+        regions = {self.hand: "hand"} if self.hand is not None else {}
+        if self.forearm is not None:
+            regions[self.forearm] = "forearm"
+        return regions
+
+    def robot_link_names(self) -> dict[int, str]:
+        """The robot's PyBullet link indices (-1: the base) and their URDF link names."""
+        return dict(self._link_names)
+
     def hand_in_contact(self) -> bool:
         """True when any robot body (links and tool) touches the hand sphere or the forearm
         capsule."""

@@ -1,0 +1,95 @@
+"""The robot's effective mass at a point along a direction, from pinocchio.
+
+For a point p rigidly attached to a link, with the translational Jacobian J_p (3 x 6, the
+point's velocity v_p = J_p dq) and the joint-space mass matrix M(q) (``crba``), the
+effective mass along the unit direction n is (Khatib's operational-space inertia)
+
+    m_R = (n^T J_p M^-1 J_p^T n)^-1   (kg).
+
+J_p is the parent joint's Jacobian (``computeJointJacobian`` in ``LOCAL_WORLD_ALIGNED``:
+the joint origin's linear velocity and the angular velocity, in world axes) shifted to p:
+J_p = J_v - [p - o]x J_w. Points and directions are in pinocchio's world frame, which is
+the URDF root (``world``); PyBullet's world is the same frame moved up by the pedestal.
+A link that no joint moves (the base) has an infinite effective mass.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from cobotgear_cli.robot.model import UR10Model
+
+#: Links of the PyBullet robot that pinocchio's model does not have, and the link they are
+#: fixed to (the tool cylinder is welded to ``tool0``).
+_ALIASES = {"cobotgear_tool": "tool0"}
+
+
+@dataclass(frozen=True, slots=True)
+class PointDynamics:
+    """A robot point's velocity (m/s, world axes) and effective mass along n (kg)."""
+
+    velocity_mps: np.ndarray
+    effective_mass_kg: float
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+class EffectiveMass:
+    """Point Jacobians and effective masses of the UR10 links (pinocchio)."""
+
+    def __init__(self, robot: UR10Model):
+        self.model = robot.model
+        self.data = self.model.createData()
+
+    def parent_joint(self, link: str) -> int:
+        """The pinocchio joint that moves ``link`` (0: the universe, nothing moves it)."""
+        name = _ALIASES.get(link, link)
+        if not self.model.existFrame(name):
+            raise KeyError(f"robot link {link!r} is not in the pinocchio model")
+        return int(self.model.frames[self.model.getFrameId(name)].parentJoint)
+
+    def point_jacobian(self, q: np.ndarray, link: str, point_in_world: np.ndarray) -> np.ndarray:
+        """The 3 x 6 translational Jacobian of a point of ``link`` (world frame, m)."""
+        joint = self.parent_joint(link)
+        if joint == 0:
+            return np.zeros((3, self.model.nv))
+        m, d = self.model, self.data
+        pin.forwardKinematics(m, d, q)
+        jac = pin.computeJointJacobian(m, d, q, joint)  # LOCAL frame of the joint
+        o = d.oMi[joint]
+        big = np.zeros((6, 6))
+        big[:3, :3] = o.rotation
+        big[3:, 3:] = o.rotation
+        jac = big @ jac  # LOCAL_WORLD_ALIGNED: joint origin's velocity, world axes
+        r = np.asarray(point_in_world, dtype=float) - o.translation
+        return jac[:3] - _skew(r) @ jac[3:]
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """M(q), symmetric (``crba`` fills the upper triangle only)."""
+        upper = pin.crba(self.model, self.data, q)
+        return np.triu(upper) + np.triu(upper, 1).T
+
+    def at_point(
+        self,
+        q: np.ndarray,
+        dq: np.ndarray,
+        link: str,
+        point_in_world: np.ndarray,
+        normal: np.ndarray,
+    ) -> PointDynamics:
+        """Velocity of the point and effective mass along ``normal`` (normalized here)."""
+        n = np.asarray(normal, dtype=float)
+        n = n / float(np.linalg.norm(n))
+        jp = self.point_jacobian(q, link, point_in_world)
+        v = jp @ np.asarray(dq, dtype=float)
+        a = jp.T @ n
+        if not np.any(a):
+            return PointDynamics(v, math.inf)
+        inv = float(a @ np.linalg.solve(self.mass_matrix(q), a))
+        return PointDynamics(v, 1.0 / inv if inv > 0.0 else math.inf)

@@ -1,0 +1,215 @@
+"""Robot-human contacts as the standards see them, from PyBullet (docs/safety.md).
+
+``ContactMonitor.step`` runs after every physics step in which contacts are checked: it
+asks PyBullet for the contact points between the robot and each human body
+(``World.human_regions``: body id -> ISO/TS 15066 region), and keeps one open event per
+(robot link, human body) pair while they touch. At each contact step it takes the deepest
+point of the pair and evaluates, with the robot state of the step before (the state going
+into the impact: after a step the contact impulse has already stopped the link):
+
+- the robot point's velocity and effective mass along the normal (pinocchio,
+  ``robot/effective_mass.py``);
+- the human point's velocity (the body's pose now and one step earlier, finite difference);
+- the closing speed along the normal and the transferred energy (``analysis/pfl.py``).
+
+``ssm_sample`` runs at every trace sample: the time during which a moving robot (TCP faster
+than 0.01 m/s, not in free drive) is closer to a human body than the protective distance
+S_p computed with the human's real speed toward the TCP (``analysis/separation.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cobotgear_cli.analysis.pfl import (
+    MOVING_SPEED_MPS,
+    ContactEvent,
+    contact_event,
+    region_limits,
+    transferred_energy_j,
+)
+from cobotgear_cli.analysis.separation import protective_distance_m
+from cobotgear_cli.controller.params import SsmParams
+from cobotgear_cli.robot.effective_mass import EffectiveMass
+from cobotgear_cli.robot.model import UR10Model
+from cobotgear_cli.sim.bullet import pb
+from cobotgear_cli.sim.world import World
+
+Pose = tuple[np.ndarray, np.ndarray]  # position (world, m), rotation matrix
+
+
+@dataclass(slots=True)
+class _Observation:
+    """The state after one checked physics step."""
+
+    step: int
+    q: np.ndarray
+    dq: np.ndarray
+    poses: dict[int, Pose]
+
+
+@dataclass(slots=True)
+class _Open:
+    """A running event of one (robot link, human body) pair."""
+
+    start_s: float
+    last_s: float
+    robot_body: str
+    region: str
+    guiding: bool
+    robot_speed_mps: float
+    best: tuple[float, float, float] = field(default=(-1.0, 0.0, float("inf")))
+    # (energy J, closing speed m/s, robot effective mass kg) at the largest energy
+
+
+def _pose(client: int, body: int) -> Pose:
+    pos, quat = pb.getBasePositionAndOrientation(body, physicsClientId=client)
+    rot = np.array(pb.getMatrixFromQuaternion(quat)).reshape(3, 3)
+    return np.array(pos), rot
+
+
+class ContactMonitor:
+    """Contact events and SSM violation time of one episode."""
+
+    def __init__(self, world: World, model: UR10Model, physics_hz: float, ssm: SsmParams):
+        self.world = world
+        self.dt = 1.0 / physics_hz
+        self.ssm = ssm
+        self.mass = EffectiveMass(model)
+        self.origin = world.base_to_world(np.zeros(3))  # pinocchio world = PyBullet's - this
+        self.events: list[ContactEvent] = []
+        self.ssm_violation_s = 0.0
+        self._open: dict[tuple[int, int], _Open] = {}
+        self._prev: _Observation | None = None
+        self._ssm_prev: tuple[float, dict[int, np.ndarray]] | None = None
+        self._names = world.robot_link_names()
+
+    # -- contact events ------------------------------------------------------------------
+    def step(self, t_s: float, step: int, free_drive: bool) -> bool:
+        """After physics step ``step`` (ending at ``t_s``): update the events; True when any
+        robot body touches any human body."""
+        w, c = self.world, self.world.client
+        regions = w.human_regions
+        pairs: dict[tuple[int, int], tuple] = {}
+        for body in regions:
+            for pt in pb.getContactPoints(w.robot, body, physicsClientId=c):
+                key = (pt[3], body)
+                if key not in pairs or pt[8] < pairs[key][8]:
+                    pairs[key] = pt
+        gap = self._prev is None or self._prev.step != step - 1
+        if gap:  # checking restarted: what was open has ended
+            self._close_all()
+        q, dq = w.joint_state()
+        now = _Observation(step, q, dq, {b: _pose(c, b) for b in regions})
+        pre = now if gap or self._prev is None else self._prev
+        for key, pt in pairs.items():
+            self._update(key, pt, t_s, free_drive, pre, now, regions[key[1]])
+        for key in [k for k in self._open if k not in pairs]:
+            self._close(key)
+        self._prev = now
+        return bool(pairs)
+
+    def _update(
+        self,
+        key: tuple[int, int],
+        pt: tuple,
+        t_s: float,
+        free_drive: bool,
+        pre: _Observation,
+        now: _Observation,
+        region: str,
+    ) -> None:
+        link, body = key
+        p_robot = np.array(pt[5])
+        p_human = np.array(pt[6])
+        n = -np.array(pt[7])  # PyBullet's normal on B (human) points to A (robot)
+        name = self._names.get(link, str(link))
+        dyn = self.mass.at_point(pre.q, pre.dq, name, p_robot - self.origin, n)
+        v_h = self._human_point_velocity(body, p_human, pre, now)
+        closing = float((dyn.velocity_mps - v_h) @ n)
+        ev = self._open.get(key)
+        if ev is None:
+            shown = "tool" if link == self.world.tool_link else name
+            speed = float(np.linalg.norm(dyn.velocity_mps))
+            ev = _Open(t_s, t_s, shown, region, free_drive, speed)
+            self._open[key] = ev
+        ev.last_s = t_s
+        energy = transferred_energy_j(
+            region_limits(region).effective_mass_kg, dyn.effective_mass_kg, closing
+        )
+        if energy > ev.best[0]:
+            ev.best = (energy, closing, dyn.effective_mass_kg)
+
+    def _human_point_velocity(
+        self, body: int, p: np.ndarray, pre: _Observation, now: _Observation
+    ) -> np.ndarray:
+        """Velocity of the body's material point at ``p`` (m/s, world), by the body's pose
+        now and one step earlier (zero without an earlier pose)."""
+        if pre is now or body not in pre.poses:
+            return np.zeros(3)
+        x1, r1 = now.poses[body]
+        x0, r0 = pre.poses[body]
+        p0 = x0 + r0 @ (r1.T @ (p - x1))
+        return (p - p0) / self.dt
+
+    def _close(self, key: tuple[int, int]) -> None:
+        ev = self._open.pop(key)
+        _, closing, m_r = ev.best
+        self.events.append(
+            contact_event(
+                round(ev.start_s, 9),
+                round(ev.last_s, 9),
+                ev.robot_body,
+                ev.region,
+                ev.guiding,
+                ev.robot_speed_mps,
+                closing,
+                m_r,
+            )
+        )
+
+    def _close_all(self) -> None:
+        for key in list(self._open):
+            self._close(key)
+
+    def finish(self) -> tuple[ContactEvent, ...]:
+        """Close the running events; all events in the order they ended (then began)."""
+        self._close_all()
+        return tuple(sorted(self.events, key=lambda e: (e.start_s, e.robot_body, e.region)))
+
+    # -- speed and separation --------------------------------------------------------------
+    def ssm_sample(
+        self,
+        t_s: float,
+        period_s: float,
+        tcp_in_base: np.ndarray,
+        tcp_velocity_in_base: np.ndarray,
+        free_drive: bool,
+    ) -> None:
+        """One trace sample: add ``period_s`` to the violation time when a moving robot is
+        within S_p of a human body."""
+        w, c = self.world, self.world.client
+        tcp = w.base_to_world(tcp_in_base)
+        v_r = float(np.linalg.norm(tcp_velocity_in_base))
+        where = {b: _pose(c, b)[0] for b in w.human_regions}
+        prev = self._ssm_prev
+        self._ssm_prev = (t_s, where)
+        if free_drive or v_r <= MOVING_SPEED_MPS:
+            return
+        v_h = 0.0
+        if prev is not None and t_s > prev[0]:
+            for b, x in where.items():
+                if b in prev[1]:
+                    u = tcp - x
+                    norm = float(np.linalg.norm(u))
+                    if norm > 1e-9:
+                        v = (x - prev[1][b]) / (t_s - prev[0])
+                        v_h = max(v_h, float(v @ u) / norm)
+        s_p = protective_distance_m(v_h, v_r, self.ssm)
+        for b in where:
+            pts = pb.getClosestPoints(w.robot, b, s_p, physicsClientId=c)
+            if any(pt[8] < s_p for pt in pts):
+                self.ssm_violation_s += period_s
+                return
