@@ -40,12 +40,13 @@ def comparison(df: pd.DataFrame) -> pd.DataFrame:
         n = len(g)
         k = int((g["collisions"] > 0).sum())
         lo, hi = wilson(k, n)
-        row = {
+        row: dict[str, object] = {
             "controller": name,
             "episodes": n,
             "collision_rate": k / n,
             "collision_ci_low": lo,
             "collision_ci_high": hi,
+            **_pfl_columns(g, n),
             "clearance_p5_m": float(g["min_clearance_m"].quantile(0.05)),
             "clearance_median_m": float(g["min_clearance_m"].median()),
             "completed_rate": float(g["completed"].mean()),
@@ -59,3 +60,22 @@ def comparison(df: pd.DataFrame) -> pd.DataFrame:
             row[f"time_{m}_mean_s"] = float(g[f"time_{m}_s"].mean())
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _pfl_columns(g: pd.DataFrame, n: int) -> dict[str, float]:
+    """Robot-moving contacts (rate, Wilson interval), PFL-exceeded rate, SSM violation time;
+    NaN for an evaluation.csv written before these columns existed."""
+    if "robot_moving_contacts" not in g:
+        nan = float("nan")
+        keys = ("moving_contact_rate", "moving_contact_ci_low", "moving_contact_ci_high")
+        return dict.fromkeys((*keys, "pfl_exceeded_rate", "ssm_violation_mean_s"), nan)
+    k = int((g["robot_moving_contacts"] > 0).sum())
+    lo, hi = wilson(k, n)
+    exceeded = g["pfl_exceeded"].astype(str).str.lower().isin(("true", "1"))
+    return {
+        "moving_contact_rate": k / n,
+        "moving_contact_ci_low": lo,
+        "moving_contact_ci_high": hi,
+        "pfl_exceeded_rate": float(exceeded.mean()),
+        "ssm_violation_mean_s": float(g["ssm_violation_s"].mean()),
+    }

@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 
 from cobotgear_cli.analysis.arrival import arrival_time
+from cobotgear_cli.analysis.pfl import summarize_contacts
 from cobotgear_cli.controller import Mode
 
 if TYPE_CHECKING:
@@ -63,6 +64,11 @@ class RunSummary:
     free_drive_push_impulse_ns: float = 0.0
     guiding_contacts: int = 0
     stalled: bool = False
+    robot_moving_contacts: int = 0
+    max_contact_speed_mps: float = 0.0
+    max_contact_energy_j: float = 0.0
+    pfl_exceeded: bool = False
+    ssm_violation_s: float = 0.0
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -103,6 +109,7 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         count[Mode(m)] += 1
     switches = sum(a != b for a, b in pairwise(modes))
     c = cfg.controller
+    pfl = summarize_contacts(outcome.contact_events)
     return RunSummary(
         run_id=spec.run_id,
         experiment=spec.experiment,
@@ -149,6 +156,11 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         free_drive_push_impulse_ns=round(outcome.progress.push_impulse_ns, 6),
         guiding_contacts=outcome.contacts.guiding_events,
         stalled=outcome.progress.stalled,
+        robot_moving_contacts=pfl.robot_moving_contacts,
+        max_contact_speed_mps=round(pfl.max_contact_speed_mps, 9),
+        max_contact_energy_j=round(pfl.max_contact_energy_j, 9),
+        pfl_exceeded=pfl.pfl_exceeded,
+        ssm_violation_s=outcome.ssm_violation_s,
     )
 
 

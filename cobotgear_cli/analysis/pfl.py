@@ -7,9 +7,9 @@ normal) and a free human body region (effective mass m_H) transfers the kinetic 
     E = 0.5 mu v_rel^2,   mu = (1/m_H + 1/m_R)^-1,
 
 with v_rel the closing speed along the contact normal. The region tolerates E up to
-E_max = F_max^2 / (2 k) (its transient force limit F_max and its effective spring constant
-k; ISO/TS 15066 Annex A as quoted by secondary sources), equivalently v_rel up to F_max / sqrt(mu k). The numbers and
-their sources are in docs/safety.md. Pure: numbers in, verdicts out.
+E_max = F_max^2 / (2 k), its transient force limit F_max and effective spring constant k
+(ISO/TS 15066 Annex A), equivalently v_rel up to F_max / sqrt(mu k). The numbers and their
+sources (secondary ones marked) are in docs/safety.md. Pure: numbers in, verdicts out.
 """
 
 from __future__ import annotations
@@ -139,7 +139,12 @@ class ContactEvent:
         }
 
 
-CONTACT_COLUMNS = list(ContactEvent.__dataclass_fields__) + ["moving", "pfl_exceeded"]
+#: The columns of a run's ``contacts.csv`` (one row per event), in ``as_row`` order.
+CONTACT_COLUMNS = [
+    *("start_s", "end_s", "robot_body", "region", "guiding", "moving", "robot_speed_mps"),
+    *("closing_speed_mps", "robot_mass_kg", "human_mass_kg", "energy_j", "energy_limit_j"),
+    "pfl_exceeded",
+]
 
 
 def contact_event(

@@ -15,6 +15,9 @@ def comparison_markdown(cmp: pd.DataFrame) -> str:
         "controller",
         "episodes",
         "collision rate [95% CI]",
+        "robot-moving contact rate [95% CI]",
+        "PFL exceeded",
+        "SSM violation / episode (s)",
         "clearance p5 / median (mm)",
         "completed",
         "overhead median (s)",
@@ -27,6 +30,9 @@ def comparison_markdown(cmp: pd.DataFrame) -> str:
         lines.append(
             f"| {r['controller']} | {r['episodes']} | {r['collision_rate']:.2f} "
             f"[{r['collision_ci_low']:.2f}, {r['collision_ci_high']:.2f}] | "
+            f"{r['moving_contact_rate']:.2f} "
+            f"[{r['moving_contact_ci_low']:.2f}, {r['moving_contact_ci_high']:.2f}] | "
+            f"{r['pfl_exceeded_rate']:.2f} | {r['ssm_violation_mean_s']:.2f} | "
             f"{r['clearance_p5_m'] * 1000:.0f} / {r['clearance_median_m'] * 1000:.0f} | "
             f"{r['completed_rate']:.2f} | {r['overhead_median_s']:.1f} | "
             f"{r['path_length_mean_m']:.2f} | {r['rms_jerk_mean_mps3']:.1f} | "

@@ -1,6 +1,7 @@
 """The output contract of a run or sweep directory, written atomically:
 
 - ``DIR/runs/<run_id>/trace.csv`` (and ``baseline_trace.csv`` for the tasks),
+  ``contacts.csv`` (one row per robot-human contact event, ``analysis/pfl.py``),
   ``animation.gif`` with ``--render``, and ``meta.json`` (effective config, seed,
   versions, commit) written last;
 - ``DIR/figures/scene.png`` for the tasks;
@@ -13,6 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from cobotgear_cli.analysis.pfl import CONTACT_COLUMNS
 from cobotgear_cli.outputs import atomic_write_csv, git_commit, package_versions, write_json
 from cobotgear_cli.study.road import RunResult, RunSpec
 
@@ -38,6 +40,8 @@ def write_run(out: Path, spec: RunSpec, res: RunResult, sweep: str) -> None:
     run_dir = out / "runs" / spec.run_id
     outcome = res.outcome
     atomic_write_csv(run_dir / "trace.csv", outcome.trace)
+    events = [e.as_row() for e in outcome.contact_events]
+    atomic_write_csv(run_dir / "contacts.csv", pd.DataFrame(events, columns=CONTACT_COLUMNS))
     if res.baseline is not None:
         atomic_write_csv(run_dir / "baseline_trace.csv", res.baseline.trace)
     media = outcome.media
