@@ -1,0 +1,74 @@
+"""Contact events from the simulation: robot-moving collisions, hand guiding, SSM time."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from cobotgear_cli.config import load_config
+from cobotgear_cli.sim.human import Segment, SegmentMotion
+from cobotgear_cli.sim.loop import simulate
+from cobotgear_cli.sim.outcome import RunSpec, SimOptions
+from cobotgear_cli.study.road import simulate_run
+from cobotgear_cli.study.runs import plan
+from cobotgear_cli.study.writing import write_run
+
+
+def in_path(tmp_path, controller):
+    cfg = load_config("point-to-point", values={"controller.kind": controller})
+    runs = plan(cfg, tmp_path, sweep="d_at", values=[0.2]).runs
+    return next(s for s in runs if s.run_id == "in_path__theta45__dat0.2")
+
+
+@pytest.fixture(scope="module")
+def none_in_path(tmp_path_factory):
+    spec = in_path(tmp_path_factory.mktemp("none"), "none")
+    return spec, simulate_run(spec, "d_at")
+
+
+def test_no_avoidance_drives_the_moving_robot_into_the_hand(none_in_path):
+    """``none`` on point-to-point with the in-path hand: a robot-moving collision of the
+    tool with the hand. The hand stands still, so the closing speed is the robot point's
+    speed along the normal: at most its speed, and near the 0.2 m/s v_max."""
+    _, res = none_in_path
+    events = res.outcome.contact_events
+    assert len(events) == res.outcome.contacts.events == 1  # one pair, one event
+    e = events[0]
+    assert (e.robot_body, e.region, e.guiding, e.moving) == ("tool", "hand", False, True)
+    assert 0.1 < e.closing_speed_mps <= e.robot_speed_mps + 1e-9 <= 0.2 + 0.01
+    mu = 1.0 / (1.0 / e.human_mass_kg + 1.0 / e.robot_mass_kg)
+    assert e.energy_j == pytest.approx(0.5 * mu * e.closing_speed_mps**2)
+    assert 0.0 < e.energy_j < e.energy_limit_j  # 0.2 m/s is a gentle tap for a hand
+    s = res.summary
+    assert s.robot_moving_contacts == 1 and not s.pfl_exceeded
+    assert s.max_contact_energy_j == pytest.approx(e.energy_j, rel=1e-6)
+    assert s.ssm_violation_s > 0.0  # it drove on, well inside S_p, until it hit the hand
+
+
+def test_the_paper_controller_and_the_absent_human_give_no_contact(tmp_path, none_in_path):
+    res = simulate_run(in_path(tmp_path, "cobotgear"), "d_at")
+    assert res.outcome.contact_events == () and res.summary.robot_moving_contacts == 0
+    spec, _ = none_in_path
+    alone = simulate(spec, SimOptions(human_present=False))
+    assert alone.contact_events == () and alone.ssm_violation_s == 0.0
+
+
+def test_contact_in_free_drive_is_guiding_not_a_collision():
+    """The hand comes up fast under the tool; the paper's controller enters free drive
+    (d_RO < d_act) before the touch, so the contact is hand guiding."""
+    cfg = load_config("point-to-point", values={"task.timeout_s": 2.0})
+    start = np.array(cfg.task.start)
+    p0, p1 = start + np.array([0.0, 0.0, -0.12]), start + np.array([0.0, 0.0, -0.02])
+    hand = SegmentMotion(tuple(p0), [Segment(0.0, 0.3, p0, p1)], cfg.human.elbow_offset)
+    spec = RunSpec("guide", "point-to-point", cfg.human.scenarios()[0], cfg, 0)
+    out = simulate(spec, SimOptions(hand=hand))
+    assert out.contacts.guiding_events == 1 and out.contacts.events == 0
+    (e,) = out.contact_events
+    assert e.guiding and not e.moving and not e.collision and not e.pfl_exceeded
+    assert e.closing_speed_mps > 0.1  # the hand closes in: energy, but no collision
+
+
+def test_contacts_csv_has_one_row_per_event(tmp_path, none_in_path):
+    spec, res = none_in_path
+    write_run(tmp_path, spec, res, "d_at")
+    df = pd.read_csv(tmp_path / "runs" / spec.run_id / "contacts.csv")
+    assert len(df) == 1 and df.loc[0, "region"] == "hand" and bool(df.loc[0, "moving"])
