@@ -35,7 +35,7 @@ from cobotgear_cli.controller.params import SsmParams
 from cobotgear_cli.robot.effective_mass import EffectiveMass
 from cobotgear_cli.robot.model import UR10Model
 from cobotgear_cli.sim.bullet import pb
-from cobotgear_cli.sim.world import World
+from cobotgear_cli.sim.world import CLEARANCE_CAP_M, World
 
 Pose = tuple[np.ndarray, np.ndarray]  # position (world, m), rotation matrix
 
@@ -187,13 +187,19 @@ class ContactMonitor:
         tcp_in_base: np.ndarray,
         tcp_velocity_in_base: np.ndarray,
         free_drive: bool,
+        clearance_m: float,
     ) -> None:
         """One trace sample: add ``period_s`` to the violation time when a moving robot is
-        within S_p of a human body."""
+        within S_p of a human body. ``clearance_m`` is this sample's robot-human clearance
+        (``World.clearance_m``, capped at ``CLEARANCE_CAP_M``): below the cap it is the
+        separation itself, and only a larger S_p needs a farther query."""
         w, c = self.world, self.world.client
         tcp = w.base_to_world(tcp_in_base)
         v_r = float(np.linalg.norm(tcp_velocity_in_base))
-        where = {b: _pose(c, b)[0] for b in w.human_regions}
+        where = {
+            b: np.array(pb.getBasePositionAndOrientation(b, physicsClientId=c)[0])
+            for b in w.human_regions
+        }
         prev = self._ssm_prev
         self._ssm_prev = (t_s, where)
         if free_drive or v_r <= MOVING_SPEED_MPS:
@@ -208,6 +214,10 @@ class ContactMonitor:
                         v = (x - prev[1][b]) / (t_s - prev[0])
                         v_h = max(v_h, float(v @ u) / norm)
         s_p = protective_distance_m(v_h, v_r, self.ssm)
+        if clearance_m < CLEARANCE_CAP_M or s_p <= CLEARANCE_CAP_M:
+            if clearance_m < s_p:
+                self.ssm_violation_s += period_s
+            return
         for b in where:
             pts = pb.getClosestPoints(w.robot, b, s_p, physicsClientId=c)
             if any(pt[8] < s_p for pt in pts):

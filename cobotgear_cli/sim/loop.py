@@ -250,7 +250,8 @@ class _Episode:
         contact = self.check_contacts and self.world.hand_in_contact()
         v_tcp = self.kin.jacobian_in_base[:3] @ self.dq
         period = self.sim.steps_per_trace / self.sim.physics_hz
-        self.contacts.ssm_sample(t, period, self.kin.tcp_in_base, v_tcp, self.world.free_drive)
+        fd = self.world.free_drive
+        self.contacts.ssm_sample(t, period, self.kin.tcp_in_base, v_tcp, fd, clearance)
         self.trace.record(
             t,
             self.mode.value,
