@@ -72,3 +72,23 @@ def test_contacts_csv_has_one_row_per_event(tmp_path, none_in_path):
     write_run(tmp_path, spec, res, "d_at")
     df = pd.read_csv(tmp_path / "runs" / spec.run_id / "contacts.csv")
     assert len(df) == 1 and df.loc[0, "region"] == "hand" and bool(df.loc[0, "moving"])
+
+
+def test_every_human_body_has_a_region_with_limits(none_in_path):
+    """The world's body -> region map covers the hand and the forearm (when there is one),
+    and every region it names has ISO/TS 15066 limits (a body added without one fails
+    here, not mid-run)."""
+    from cobotgear_cli.analysis.pfl import REGION_LIMITS
+    from cobotgear_cli.robot.model import ELBOW_UP_SEED_RAD
+    from cobotgear_cli.sim.setup import world_for
+
+    spec, _ = none_in_path
+    world = world_for(spec.config)
+    far = np.array([0.0, -3.0, 0.5])
+    world.reset(ELBOW_UP_SEED_RAD, far, 0.04, (far + np.array([0.0, 0.25, 0.0]), 0.035, 0.25))
+    regions = world.human_regions
+    assert set(regions) == {world.hand, world.forearm}
+    assert sorted(regions.values()) == ["forearm", "hand"]
+    assert set(regions.values()) <= set(REGION_LIMITS)
+    world.reset(ELBOW_UP_SEED_RAD, far, 0.04, None)
+    assert list(world.human_regions.values()) == ["hand"]
