@@ -18,5 +18,6 @@ def test_identical_csvs_across_worker_counts_and_order(tmp_path):
     c = plan(cfg, tmp_path / "c", sweep="d_at", values=[0.2, 0.3])
     execute(c, workers=1)
     fa, fb, fc = _read_all(tmp_path / "a"), _read_all(tmp_path / "b"), _read_all(tmp_path / "c")
-    assert fa.keys() == fb.keys() == fc.keys() and len(fa) == 5
+    # 4 runs x (trace.csv, contacts.csv) + summary.csv
+    assert fa.keys() == fb.keys() == fc.keys() and len(fa) == 9
     assert fa == fb == fc

@@ -24,7 +24,8 @@ def bullet():
     robot = pb.loadURDF(
         str(ur10_urdf()), useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c
     )
-    info = [pb.getJointInfo(robot, j, physicsClientId=c) for j in range(pb.getNumJoints(robot))]
+    count = pb.getNumJoints(robot, physicsClientId=c)
+    info = [pb.getJointInfo(robot, j, physicsClientId=c) for j in range(count)]
     joints = [i[0] for i in info if i[2] == pb.JOINT_REVOLUTE]
     links = {i[12].decode(): i[0] for i in info}
     yield c, robot, joints, links
