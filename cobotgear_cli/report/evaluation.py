@@ -52,13 +52,23 @@ def draw_evaluation(df: pd.DataFrame, cmp: pd.DataFrame, out: Path) -> list[Path
     axes[1].boxplot(data_o, tick_labels=names)
     axes[1].set_ylabel("task-time overhead vs none without human (s)")
     axes[1].set_title("overhead (completed episodes)", fontsize=9)
-    rate = cmp["collision_rate"].to_numpy()
-    err = np.vstack(
-        [rate - cmp["collision_ci_low"].to_numpy(), cmp["collision_ci_high"].to_numpy() - rate]
-    )
-    axes[2].bar(names, rate, yerr=err, capsize=4, color="tab:red", alpha=0.7)
+    x = np.arange(len(names))
+    for offset, key, label, color in (
+        (-0.2, "collision", "any contact", "tab:red"),
+        (0.2, "moving_contact", "robot moving", "tab:purple"),
+    ):
+        rate = cmp[f"{key}_rate"].to_numpy(dtype=float)
+        err = np.vstack(
+            [
+                rate - cmp[f"{key}_ci_low"].to_numpy(float),
+                cmp[f"{key}_ci_high"].to_numpy(float) - rate,
+            ]
+        )
+        axes[2].bar(x + offset, rate, 0.4, yerr=err, capsize=3, color=color, alpha=0.7, label=label)
+    axes[2].set_xticks(x, names)
+    axes[2].legend(fontsize=8)
     axes[2].set_ylim(0, 1)
-    axes[2].set_ylabel("collision rate (95 % Wilson CI)")
+    axes[2].set_ylabel("episode rate (95 % Wilson CI)")
     axes[2].set_title("episodes with robot-human contact", fontsize=9)
     for ax in axes:
         ax.tick_params(axis="x", labelrotation=20, labelsize=8)
