@@ -19,7 +19,8 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True, slots=True)
 class RunSummary:
-    """One row of ``summary.csv`` (distances m, times s, angles deg)."""
+    """One row of ``summary.csv`` (distances m, times s, angles deg). ``hand_x..z`` are
+    the placement of a static hand and empty (NaN) for a moving one (``human_motion``)."""
 
     run_id: str
     experiment: str
@@ -54,6 +55,7 @@ class RunSummary:
     human_objects_placed: float = float("nan")
     task_time_s: float = float("nan")
     baseline_task_time_s: float = float("nan")
+    baseline_duration_s: float = float("nan")
     collisions: int = 0
     env_collisions: int = 0
     free_drive_entries: int = 0
@@ -64,6 +66,9 @@ class RunSummary:
     free_drive_push_impulse_ns: float = 0.0
     guiding_contacts: int = 0
     stalled: bool = False
+    controller: str = ""
+    human_motion: str = "static"
+    config_hash: str = ""
     robot_moving_contacts: int = 0
     max_contact_speed_mps: float = 0.0
     max_contact_energy_j: float = 0.0
@@ -109,6 +114,9 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         count[Mode(m)] += 1
     switches = sum(a != b for a, b in pairwise(modes))
     c = cfg.controller
+    # the hand columns say where a static hand was; a moving hand has no one position
+    static = cfg.human.motion == "static"
+    hand = spec.scenario.position if static else (float("nan"),) * 3
     pfl = summarize_contacts(outcome.contact_events)
     return RunSummary(
         run_id=spec.run_id,
@@ -120,9 +128,9 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         d_act_m=c.d_act,
         d_dct_m=c.d_dct,
         seed=spec.seed,
-        hand_x=spec.scenario.position[0],
-        hand_y=spec.scenario.position[1],
-        hand_z=spec.scenario.position[2],
+        hand_x=hand[0],
+        hand_y=hand[1],
+        hand_z=hand[2],
         hand_radius_m=cfg.human.radius_m,
         reached_goal=outcome.progress.reached_goal,
         duration_s=_duration(outcome),
@@ -144,6 +152,7 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         human_objects_placed=_num(outcome.progress.human_objects_placed),
         task_time_s=_task_time(outcome),
         baseline_task_time_s=_task_time(baseline) if baseline is not None else float("nan"),
+        baseline_duration_s=_duration(baseline) if baseline is not None else float("nan"),
         collisions=outcome.contacts.events,
         env_collisions=outcome.contacts.env_events,
         free_drive_entries=sum(b == Mode.FREE_DRIVE.value and a != b for a, b in pairwise(modes)),
@@ -156,6 +165,9 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         free_drive_push_impulse_ns=round(outcome.progress.push_impulse_ns, 6),
         guiding_contacts=outcome.contacts.guiding_events,
         stalled=outcome.progress.stalled,
+        controller=c.kind,
+        human_motion=cfg.human.motion,
+        config_hash=spec.config_hash,
         robot_moving_contacts=pfl.robot_moving_contacts,
         max_contact_speed_mps=round(pfl.max_contact_speed_mps, 9),
         max_contact_energy_j=round(pfl.max_contact_energy_j, 9),

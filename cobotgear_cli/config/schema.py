@@ -6,11 +6,18 @@ UR's base frame (m). Loading and overrides: ``config/loading.py``.
 from __future__ import annotations
 
 import math
+from typing import Literal
 
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from cobotgear_cli.config.faults import FaultsConfig
+from cobotgear_cli.config.human_body import (
+    BODY_POINTS,
+    MocapConfig,
+    WholeArmConfig,
+    trackable_points,
+)
 from cobotgear_cli.config.tracker import TrackerConfig
 from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.controller.registry import check_name
@@ -34,6 +41,11 @@ class ExperimentMeta(_Model):
     name: str
     description: str = ""
     seed: int = Field(0, ge=0, le=2**32 - 1)
+    checks: Literal["", "geometry"] = Field(
+        "",
+        description="'geometry': also simulate every run without the human and write the "
+        "geometry suite's pass/fail table (analysis/geometry.py)",
+    )
 
 
 class TaskConfig(_Model):
@@ -141,13 +153,19 @@ class SimConfig(_Model):
 
 
 class Placement(_Model):
-    """A named hand placement (centre, base frame, m)."""
+    """A named hand placement (centre, base frame, m); ``start`` and ``goal`` (m), when
+    given, replace the task's for this placement (the geometry suite's cases)."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9_\-]+$")
     position: Vec3
     figure: str = ""
+    start: Vec3 | None = None
+    goal: Vec3 | None = None
 
-    _v = field_validator("position")(_finite_vec)
+    @field_validator("position", "start", "goal")
+    @classmethod
+    def _finite(cls, v: Vec3 | None) -> Vec3 | None:
+        return None if v is None else _finite_vec(v)
 
 
 class Reach(_Model):
@@ -175,12 +193,19 @@ class RandomReaches(_Model):
 
 
 class HumanConfig(_Model):
-    """The human: a hand sphere and a forearm capsule, and how the hand moves."""
+    """The human: a hand sphere and a forearm capsule (``body = "whole_arm"`` adds the
+    upper arm, head and torso), how it moves, and which of its points are tracked."""
 
     radius_m: float = Field(0.04, gt=0.0, le=0.3)
     position: Vec3 | None = Field(None, description="a single placement, scenario 'custom'")
     placements: tuple[Placement, ...] = ()
-    motion: str = Field("static", pattern="^(static|reaches|random|replay|task)$")
+    motion: str = Field("static", pattern="^(static|reaches|random|replay|task|mocap)$")
+    body: str = Field("hand_forearm", pattern="^(" + "|".join(BODY_POINTS) + ")$")
+    tracked_points: tuple[str, ...] = Field(
+        ("hand",), description="points with a tracker each; the paper tracks the hand only"
+    )
+    whole_arm: WholeArmConfig = WholeArmConfig()
+    mocap: MocapConfig = MocapConfig()
     rest: Vec3 = Field((0.0, 1.25, 0.6), description="hand position between reaches, m")
     reaches: tuple[Reach, ...] = ()
     random: RandomReaches = RandomReaches()
@@ -201,6 +226,12 @@ class HumanConfig(_Model):
     def _some(self) -> HumanConfig:
         if self.position is not None:
             _finite_vec(self.position)
+            if self.motion != "static":  # the summary would report a hand never simulated
+                raise ValueError(
+                    f"human.position is ignored by human.motion = '{self.motion}' (only "
+                    "'static' places the hand there); drop human.position or set "
+                    "human.motion = 'static'"
+                )
         if self.motion == "static" and self.position is None and not self.placements:
             raise ValueError("give human.position or at least one [[human.placements]]")
         if self.motion == "reaches" and not self.reaches:
@@ -210,7 +241,24 @@ class HumanConfig(_Model):
         names = [p.name for p in self.placements]
         if len(set(names)) != len(names):
             raise ValueError("human.placements names must be unique")
+        self._check_tracked()
         return self
+
+    def _check_tracked(self) -> None:
+        valid = trackable_points(self.body, self.forearm)
+        for p in self.tracked_points:
+            if p not in valid:
+                raise ValueError(
+                    f"human.tracked_points: {p!r} has no body on human.body = {self.body!r}"
+                    f"{'' if self.forearm else ' without the forearm'} "
+                    f"(valid: {', '.join(valid)})"
+                )
+        if len(set(self.tracked_points)) != len(self.tracked_points):
+            raise ValueError("human.tracked_points: a point is listed twice")
+        if "hand" not in self.tracked_points:
+            raise ValueError(
+                "human.tracked_points must include 'hand' (the controllers' TCP law reads it)"
+            )
 
     def scenarios(self) -> tuple[Placement, ...]:
         if self.position is not None:

@@ -25,6 +25,15 @@ class HandEstimate:
     valid: bool = True
 
 
+@dataclass(frozen=True, slots=True)
+class TrackedPoint:
+    """One tracked point of the human (``human.tracked_points``: "hand", "elbow",
+    "shoulder", "head") and what its own tracker reported."""
+
+    name: str
+    estimate: HandEstimate
+
+
 class TcpKinematics(Protocol):
     """What a robot model computes for one configuration (``robot/model.py``'s Kinematics)."""
 
@@ -32,6 +41,7 @@ class TcpKinematics(Protocol):
     tcp_rot_in_base: np.ndarray
     jacobian_in_base: np.ndarray
     manipulability: float
+    wrist_in_base: np.ndarray
 
 
 @dataclass(frozen=True, slots=True)
@@ -40,7 +50,10 @@ class RobotState:
 
     ``jacobian_in_base`` is the 6x6 TCP Jacobian, linear rows first, expressed in the base
     frame at the TCP origin (pinocchio's LOCAL_WORLD_ALIGNED, rotated into ``base``);
-    ``manipulability`` is |det J| (the robot model knows a closed form).
+    ``manipulability`` is |det J| (the robot model knows a closed form);
+    ``wrist_in_base`` is the wrist 3 joint's origin: the wrist 3 link and the tool (the rigid
+    end that translates with the TCP while the tool orientation is held) lie on the segment
+    from it to the TCP.
     """
 
     q: np.ndarray
@@ -50,6 +63,7 @@ class RobotState:
     jacobian_in_base: np.ndarray
     tcp_velocity_in_base: np.ndarray
     manipulability: float
+    wrist_in_base: np.ndarray | None = None
 
     @classmethod
     def from_kinematics(cls, q: np.ndarray, dq: np.ndarray, kin: TcpKinematics) -> RobotState:
@@ -63,6 +77,7 @@ class RobotState:
             kin.jacobian_in_base,
             kin.jacobian_in_base[:3] @ dq,
             kin.manipulability,
+            kin.wrist_in_base,
         )
 
     @classmethod
@@ -74,7 +89,11 @@ class RobotState:
 
 @dataclass(frozen=True, slots=True)
 class ControlState:
-    """Everything a controller tick may read: time, robot, hand estimate and goal."""
+    """Everything a controller tick may read: time, robot, hand estimate and goal.
+
+    ``tracked`` holds every tracked point's estimate in ``human.tracked_points`` order (the
+    hand's is ``hand`` itself); empty where no run loop fills it (the calibration
+    surrogate, tests). The paper's controllers read ``hand`` only."""
 
     t_s: float
     robot: RobotState
@@ -82,6 +101,14 @@ class ControlState:
     goal_in_base: np.ndarray
     goal_rot_in_base: np.ndarray
     goal_velocity_in_base: np.ndarray
+    tracked: tuple[TrackedPoint, ...] = ()
+
+    def tracked_point(self, name: str) -> HandEstimate | None:
+        """The estimate of tracked point ``name``, or None when it is not tracked."""
+        for p in self.tracked:
+            if p.name == name:
+                return p.estimate
+        return None
 
 
 @dataclass(frozen=True, slots=True)

@@ -31,7 +31,7 @@ from cobotgear_cli.analysis.pfl import (
     transferred_energy_j,
 )
 from cobotgear_cli.analysis.separation import protective_distance_m
-from cobotgear_cli.controller.params import SsmParams
+from cobotgear_cli.config import ExperimentConfig
 from cobotgear_cli.robot.effective_mass import EffectiveMass
 from cobotgear_cli.robot.model import UR10Model
 from cobotgear_cli.sim.bullet import pb
@@ -73,10 +73,11 @@ def _pose(client: int, body: int) -> Pose:
 class ContactMonitor:
     """Contact events and SSM violation time of one episode."""
 
-    def __init__(self, world: World, model: UR10Model, physics_hz: float, ssm: SsmParams):
+    def __init__(self, world: World, model: UR10Model, cfg: ExperimentConfig):
         self.world = world
-        self.dt = 1.0 / physics_hz
-        self.ssm = ssm
+        self.dt = 1.0 / cfg.sim.physics_hz
+        self.period_s = cfg.sim.steps_per_trace * self.dt  # between two ssm samples
+        self.ssm = cfg.controller.ssm
         self.mass = EffectiveMass(model)
         self.origin = world.base_to_world(np.zeros(3))  # pinocchio world = PyBullet's - this
         self.events: list[ContactEvent] = []
@@ -183,13 +184,12 @@ class ContactMonitor:
     def ssm_sample(
         self,
         t_s: float,
-        period_s: float,
         tcp_in_base: np.ndarray,
         tcp_velocity_in_base: np.ndarray,
         free_drive: bool,
         clearance_m: float,
     ) -> None:
-        """One trace sample: add ``period_s`` to the violation time when a moving robot is
+        """One trace sample: add a trace period to the violation time when a moving robot is
         within S_p of a human body. ``clearance_m`` is this sample's robot-human clearance
         (``World.clearance_m``, capped at ``CLEARANCE_CAP_M``): below the cap it is the
         separation itself, and only a larger S_p needs a farther query."""
@@ -216,10 +216,10 @@ class ContactMonitor:
         s_p = protective_distance_m(v_h, v_r, self.ssm)
         if clearance_m < CLEARANCE_CAP_M or s_p <= CLEARANCE_CAP_M:
             if clearance_m < s_p:
-                self.ssm_violation_s += period_s
+                self.ssm_violation_s += self.period_s
             return
         for b in where:
             pts = pb.getClosestPoints(w.robot, b, s_p, physicsClientId=c)
             if any(pt[8] < s_p for pt in pts):
-                self.ssm_violation_s += period_s
+                self.ssm_violation_s += self.period_s
                 return

@@ -8,10 +8,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import pandas as pd
+
 from cobotgear_cli.analysis.metrics import RunSummary
 from cobotgear_cli.config import load_config
 from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.report.figures import draw_all
+from cobotgear_cli.study.geometry import write_geometry
+from cobotgear_cli.study.lock import output_lock
+from cobotgear_cli.study.outdir import check_owner
 from cobotgear_cli.study.runs import ExperimentResult, Plan, execute, finished_rows, plan
 
 
@@ -38,6 +43,7 @@ class ExperimentRun:
 
     result: ExperimentResult
     figures: tuple[Path, ...]
+    geometry: pd.DataFrame | None = None
 
 
 def plan_request(req: ExperimentRequest) -> Plan:
@@ -53,6 +59,13 @@ def plan_request(req: ExperimentRequest) -> Plan:
     )
 
 
+def preflight(p: Plan) -> None:
+    """Refuse at once, before any simulation, a folder that another command is writing
+    into (OutputBusy) or that holds another command's results (OutputConflict)."""
+    with output_lock(p.out_dir):
+        check_owner(p.out_dir, p.experiment, p.sweep)
+
+
 def runs_to_do(p: Plan, resume: bool) -> int:
     """How many runs of ``p`` will be simulated."""
     return len(p.runs) - (len(finished_rows(p)) if resume else 0)
@@ -64,6 +77,16 @@ def run_experiment(
     resume: bool = False,
     on_done: Callable[[RunSummary], None] | None = None,
 ) -> ExperimentRun:
-    """Execute the plan and draw its figures from the CSVs just written."""
-    result = execute(p, workers=workers, on_done=on_done, resume=resume)
-    return ExperimentRun(result, tuple(draw_all(p.out_dir)))
+    """Execute the plan and draw its figures from the CSVs just written (under the
+    folder's lock, so that figures it no longer draws are moved aside); a geometry suite
+    (``experiment.checks = "geometry"``) also writes its verdicts before the figures."""
+    tables: list[pd.DataFrame] = []
+    suite = bool(p.runs) and p.runs[0].config.experiment.checks == "geometry"
+
+    def draw(out: Path) -> list[Path]:
+        if suite:
+            tables.append(write_geometry(p, pd.read_csv(out / "summary.csv")))
+        return draw_all(out)
+
+    result = execute(p, workers=workers, on_done=on_done, resume=resume, draw=draw)
+    return ExperimentRun(result, result.figures, tables[0] if tables else None)

@@ -2,8 +2,10 @@
 
 - ``DIR/runs/<run_id>/trace.csv`` (and ``baseline_trace.csv`` for the tasks),
   ``contacts.csv`` (one row per robot-human contact event, ``analysis/pfl.py``),
-  ``animation.gif`` with ``--render``, and ``meta.json`` (effective config, seed,
-  versions, commit) written last;
+  ``animation.gif`` with ``--render``, ``meta.json`` (effective config, seed, versions,
+  commit, ``config_hash``, the summary row) and ``manifest.json`` (sizes and SHA-256 of
+  the others) written last, all in a temporary folder renamed into place when complete
+  (``study/atomic.py``);
 - ``DIR/figures/scene.png`` for the tasks;
 - ``DIR/summary.csv``: one row per finished run, in plan order.
 """
@@ -16,6 +18,9 @@ import pandas as pd
 
 from cobotgear_cli.analysis.pfl import CONTACT_COLUMNS
 from cobotgear_cli.outputs import atomic_write_csv, git_commit, package_versions, write_json
+from cobotgear_cli.study.atomic import staged_dir
+from cobotgear_cli.study.identity import code_sha256, input_files
+from cobotgear_cli.study.manifest import write_folder_manifest
 from cobotgear_cli.study.road import RunResult, RunSpec
 
 
@@ -32,12 +37,20 @@ def run_meta(spec: RunSpec, sweep: str, tcp_offset: tuple[float, float, float]) 
         "frames": "positions in UR base frame (URDF link 'base'), m; tcp_offset in flange frame",
         "versions": package_versions(),
         "git_commit": git_commit(),
+        "config_hash": spec.config_hash,
+        "code_sha256": code_sha256(),
+        "inputs": input_files(spec.config),
     }
 
 
 def write_run(out: Path, spec: RunSpec, res: RunResult, sweep: str) -> None:
-    """Write one run's folder (and the task's scene picture) under ``out``."""
-    run_dir = out / "runs" / spec.run_id
+    """Write one run's folder (and the task's scene picture) under ``out``: all of it or,
+    on a failure, nothing (the previous folder of that run stays)."""
+    with staged_dir(out / "runs" / spec.run_id) as run_dir:
+        _write_files(out, run_dir, spec, res, sweep)
+
+
+def _write_files(out: Path, run_dir: Path, spec: RunSpec, res: RunResult, sweep: str) -> None:
     outcome = res.outcome
     atomic_write_csv(run_dir / "trace.csv", outcome.trace)
     events = [e.as_row() for e in outcome.contact_events]
@@ -52,7 +65,10 @@ def write_run(out: Path, spec: RunSpec, res: RunResult, sweep: str) -> None:
             save_gif(run_dir / "animation.gif", list(media.frames), spec.config.sim.render_fps)
         if media.snapshot is not None:
             save_png(out / "figures" / "scene.png", media.snapshot)
-    write_json(run_dir / "meta.json", run_meta(spec, sweep, outcome.tcp_offset))
+    meta = run_meta(spec, sweep, outcome.tcp_offset)
+    row = {k: None if v != v else v for k, v in res.summary.as_row().items()}  # NaN: null
+    write_json(run_dir / "meta.json", {**meta, "summary": row})
+    write_folder_manifest(run_dir, spec.config_hash)
 
 
 def write_summary(out: Path, rows: dict[str, dict], order: dict[str, int]) -> None:

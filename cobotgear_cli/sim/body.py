@@ -1,0 +1,108 @@
+"""The whole-arm human's bodies beyond the hand sphere and the forearm capsule (those two
+are the world's own, ``World.move_hand``/``move_forearm``): an upper-arm capsule from the
+shoulder to the elbow, a head sphere, and a torso capsule from chest to pelvis, all static
+collision bodies placed from a ``HumanPose`` every physics step. Sizes: ``[human.whole_arm]``
+(sources in docs/trackers.md).
+
+``human.body = "hand_forearm"`` (the default, the paper's setup) adds none of them, so the
+default runs do not change.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cobotgear_cli.config import HumanConfig
+from cobotgear_cli.sim.bullet import pb
+from cobotgear_cli.sim.pose import HumanPose
+from cobotgear_cli.sim.world import World
+
+
+def capsule_pose(world: World, a_in_base: np.ndarray, b_in_base: np.ndarray) -> tuple:
+    """(centre, quaternion x y z w) in the world frame of a capsule whose axis (+z) runs
+    from ``a`` to ``b`` (base frame)."""
+    a = world.base_to_world(a_in_base)
+    b = world.base_to_world(b_in_base)
+    axis = b - a
+    n = float(np.linalg.norm(axis))
+    z = axis / n if n > 1e-9 else np.array([0.0, 0.0, 1.0])
+    w = 1.0 + float(z[2])  # the half-way quaternion from +z: (z_hat x axis, 1 + cos)
+    quat = np.array([0.0, 1.0, 0.0, 0.0] if w < 1e-9 else [-z[1], z[0], 0.0, w])
+    return ((a + b) / 2.0).tolist(), (quat / np.linalg.norm(quat)).tolist()
+
+
+#: collision shapes by (client, region, radius, length): made once, shared by the bodies
+_SHAPES: dict[tuple[int, str, float, float], int] = {}
+
+
+def _shape(c: int, region: str, radius_m: float, length_m: float) -> int:
+    key = (c, region, round(radius_m, 9), round(length_m, 9))
+    if key not in _SHAPES:
+        if length_m > 0.0:
+            _SHAPES[key] = pb.createCollisionShape(
+                pb.GEOM_CAPSULE, radius=radius_m, height=length_m, physicsClientId=c
+            )
+        else:
+            _SHAPES[key] = pb.createCollisionShape(
+                pb.GEOM_SPHERE, radius=radius_m, physicsClientId=c
+            )
+    return _SHAPES[key]
+
+
+class ExtraBodies:
+    """Upper arm, head and torso of the whole-arm human in one world, from the pose at
+    t = 0 (the capsules' lengths); ``place`` moves them. ``World.reset`` removes them."""
+
+    def __init__(self, world: World, h: HumanConfig, pose: HumanPose):
+        self.world = world
+        wa = h.whole_arm
+        c = world.client
+        sizes = {
+            "upper_arm": (wa.upper_arm_radius_m, float(np.linalg.norm(pose.shoulder - pose.elbow))),
+            "head": (wa.head_radius_m, 0.0),
+            "torso": (wa.torso_radius_m, float(np.linalg.norm(pose.chest - pose.pelvis))),
+        }
+        self.bodies = {
+            region: pb.createMultiBody(0.0, _shape(c, region, r, n), physicsClientId=c)
+            for region, (r, n) in sizes.items()
+        }
+        self._at: bytes | None = None
+        world.set_extra_human_bodies(self.bodies)
+        self.place(pose)
+
+    def place(self, pose: HumanPose) -> None:
+        """Move the bodies to ``pose``; a no-op when it has not changed (keeps PyBullet's
+        contact caches, as ``World.move_hand`` does)."""
+        key = b"".join(p.tobytes() for p in (pose.shoulder, pose.elbow, pose.head, pose.pelvis))
+        if key == self._at:
+            return
+        self._at = key
+        c = self.world.client
+        for region, (a, b) in (
+            ("upper_arm", (pose.shoulder, pose.elbow)),
+            ("torso", (pose.chest, pose.pelvis)),
+        ):
+            centre, quat = capsule_pose(self.world, a, b)
+            pb.resetBasePositionAndOrientation(self.bodies[region], centre, quat, physicsClientId=c)
+        pb.resetBasePositionAndOrientation(
+            self.bodies["head"],
+            self.world.base_to_world(pose.head).tolist(),
+            [0, 0, 0, 1],
+            physicsClientId=c,
+        )
+
+    def remove(self) -> None:
+        for body in self.bodies.values():
+            pb.removeBody(body, physicsClientId=self.world.client)
+        self.bodies = {}
+        self.world.set_extra_human_bodies({})
+
+
+def extra_bodies_for(world: World, h: HumanConfig, pose: HumanPose) -> ExtraBodies | None:
+    """The whole-arm extras for ``h`` in ``world`` (after ``World.reset``, which removed
+    any earlier ones) placed at ``pose``, or None for ``hand_forearm``."""
+    if h.body != "whole_arm":
+        return None
+    extras = ExtraBodies(world, h, pose)
+    world.extras = extras
+    return extras
