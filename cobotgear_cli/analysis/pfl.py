@@ -118,8 +118,10 @@ class ContactEvent:
 
     @property
     def pfl_exceeded(self) -> bool:
-        """A collision whose energy is over its region's transient limit."""
-        return self.collision and self.energy_j > self.energy_limit_j
+        """A robot-moving collision whose energy is over its region's transient limit (a
+        person running into a standing robot is outside PFL, which limits what the robot's
+        motion does)."""
+        return self.moving and self.energy_j > self.energy_limit_j
 
     def as_row(self) -> dict[str, object]:
         return {

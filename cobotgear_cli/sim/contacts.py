@@ -7,7 +7,10 @@ asks PyBullet for the contact points between the robot and each human body
 point of the pair and evaluates, with the robot state of the step before (the state going
 into the impact: after a step the contact impulse has already stopped the link):
 
-- the robot point's velocity and effective mass along the normal (pinocchio,
+- the robot point's velocity from the joint speeds the motors were driving toward (the
+  robot's own motion: the simulated human is kinematic, infinitely massive, and a deep
+  penetration can throw the measured joint speeds to many m/s at the link, energy the
+  robot does not bring) and its effective mass along the normal (pinocchio,
   ``robot/effective_mass.py``);
 - the human point's velocity (the body's pose now and one step earlier, finite difference);
 - the closing speed along the normal and the transferred energy (``analysis/pfl.py``).
@@ -46,7 +49,7 @@ class _Observation:
 
     step: int
     q: np.ndarray
-    dq: np.ndarray
+    dq: np.ndarray  # the motors' joint-speed target, rad/s
     poses: dict[int, Pose]
 
 
@@ -102,8 +105,8 @@ class ContactMonitor:
         gap = self._prev is None or self._prev.step != step - 1
         if gap:  # checking restarted: what was open has ended
             self._close_all()
-        q, dq = w.joint_state()
-        now = _Observation(step, q, dq, {b: _pose(c, b) for b in regions})
+        q, _ = w.joint_state()
+        now = _Observation(step, q, w.motor_velocity(), {b: _pose(c, b) for b in regions})
         pre = now if gap or self._prev is None else self._prev
         for key, pt in pairs.items():
             self._update(key, pt, t_s, free_drive, pre, now, regions[key[1]])

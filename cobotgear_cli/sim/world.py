@@ -223,6 +223,11 @@ class World:
             np.array([s[1] for s in states]),
         )
 
+    def motor_velocity(self) -> np.ndarray:
+        """The joint speeds the velocity motors drive the next step toward (rad/s): the
+        robot's own motion, whatever a contact does to the measured speeds."""
+        return self._motor.copy()
+
     # -- actuation ---------------------------------------------------------------------
     def command_velocity(self, dq_radps: np.ndarray, accel_radps2: float = math.inf) -> None:
         """speedj(qd, a): the motors' velocity target moves to ``dq_radps`` with the leading

@@ -60,12 +60,22 @@ def test_moving_means_faster_than_a_centimetre_per_second_and_not_free_drive():
     assert not guided.moving and not guided.collision and not guided.pfl_exceeded
 
 
+def test_a_person_running_into_a_standing_robot_is_not_a_pfl_excess():
+    """PFL limits what the robot's motion does: the same 2 m/s closing speed is over the
+    hand's limit when the robot moves, and not a PFL excess when it stands."""
+    assert tap(2.0, robot_speed_mps=0.2).pfl_exceeded
+    standing = tap(2.0, robot_speed_mps=0.005)
+    assert standing.collision and standing.energy_j > standing.energy_limit_j
+    assert not standing.pfl_exceeded
+
+
 def test_run_summary_counts_collisions_only():
     events = [tap(0.1), tap(2.0, robot_speed_mps=0.005), tap(5.0, guiding=True)]
     s = summarize_contacts(events)
     assert s.robot_moving_contacts == 1
     assert s.max_contact_speed_mps == 2.0  # the guiding contact's 5 m/s is not a collision
-    assert s.pfl_exceeded
+    assert not s.pfl_exceeded  # the fast one hit a standing robot
+    assert summarize_contacts([*events, tap(3.0)]).pfl_exceeded
     assert summarize_contacts([tap(0.1)]).pfl_exceeded is False
     assert summarize_contacts([]).max_contact_energy_j == 0.0
 
