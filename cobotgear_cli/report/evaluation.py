@@ -15,6 +15,9 @@ def comparison_markdown(cmp: pd.DataFrame) -> str:
         "controller",
         "episodes",
         "collision rate [95% CI]",
+        "robot-moving contact rate [95% CI]",
+        "PFL exceeded",
+        "SSM violation / episode (s)",
         "clearance p5 / median (mm)",
         "completed",
         "overhead median (s)",
@@ -27,6 +30,9 @@ def comparison_markdown(cmp: pd.DataFrame) -> str:
         lines.append(
             f"| {r['controller']} | {r['episodes']} | {r['collision_rate']:.2f} "
             f"[{r['collision_ci_low']:.2f}, {r['collision_ci_high']:.2f}] | "
+            f"{r['moving_contact_rate']:.2f} "
+            f"[{r['moving_contact_ci_low']:.2f}, {r['moving_contact_ci_high']:.2f}] | "
+            f"{r['pfl_exceeded_rate']:.2f} | {r['ssm_violation_mean_s']:.2f} | "
             f"{r['clearance_p5_m'] * 1000:.0f} / {r['clearance_median_m'] * 1000:.0f} | "
             f"{r['completed_rate']:.2f} | {r['overhead_median_s']:.1f} | "
             f"{r['path_length_mean_m']:.2f} | {r['rms_jerk_mean_mps3']:.1f} | "
@@ -46,13 +52,23 @@ def draw_evaluation(df: pd.DataFrame, cmp: pd.DataFrame, out: Path) -> list[Path
     axes[1].boxplot(data_o, tick_labels=names)
     axes[1].set_ylabel("task-time overhead vs none without human (s)")
     axes[1].set_title("overhead (completed episodes)", fontsize=9)
-    rate = cmp["collision_rate"].to_numpy()
-    err = np.vstack(
-        [rate - cmp["collision_ci_low"].to_numpy(), cmp["collision_ci_high"].to_numpy() - rate]
-    )
-    axes[2].bar(names, rate, yerr=err, capsize=4, color="tab:red", alpha=0.7)
+    x = np.arange(len(names))
+    for offset, key, label, color in (
+        (-0.2, "collision", "any contact", "tab:red"),
+        (0.2, "moving_contact", "robot moving", "tab:purple"),
+    ):
+        rate = cmp[f"{key}_rate"].to_numpy(dtype=float)
+        err = np.vstack(
+            [
+                rate - cmp[f"{key}_ci_low"].to_numpy(float),
+                cmp[f"{key}_ci_high"].to_numpy(float) - rate,
+            ]
+        )
+        axes[2].bar(x + offset, rate, 0.4, yerr=err, capsize=3, color=color, alpha=0.7, label=label)
+    axes[2].set_xticks(x, names)
+    axes[2].legend(fontsize=8)
     axes[2].set_ylim(0, 1)
-    axes[2].set_ylabel("collision rate (95 % Wilson CI)")
+    axes[2].set_ylabel("episode rate (95 % Wilson CI)")
     axes[2].set_title("episodes with robot-human contact", fontsize=9)
     for ax in axes:
         ax.tick_params(axis="x", labelrotation=20, labelsize=8)

@@ -81,6 +81,8 @@ class World:
             for j in range(pb.getNumJoints(self.robot, physicsClientId=c))
         }
         self.joints = [names[n] for n in JOINT_NAMES]
+        self._link_names = {j: n for n, j in links.items()}
+        self._link_names[-1] = pb.getBodyInfo(self.robot, physicsClientId=c)[0].decode()
         self.tool0_link = links["tool0"]
         self.tool_link: int | None = links.get(TOOL_LINK)
         self._efforts = list(spec.effort_limits_nm)
@@ -221,6 +223,11 @@ class World:
             np.array([s[1] for s in states]),
         )
 
+    def motor_velocity(self) -> np.ndarray:
+        """The joint speeds the velocity motors drive the next step toward (rad/s): the
+        robot's own motion, whatever a contact does to the measured speeds."""
+        return self._motor.copy()
+
     # -- actuation ---------------------------------------------------------------------
     def command_velocity(self, dq_radps: np.ndarray, accel_radps2: float = math.inf) -> None:
         """speedj(qd, a): the motors' velocity target moves to ``dq_radps`` with the leading
@@ -273,6 +280,10 @@ class World:
             self._advance_motors()
 
     # -- contact queries -----------------------------------------------------------------
+    def robot_link_names(self) -> dict[int, str]:
+        """The robot's PyBullet link indices (-1: the base) and their URDF link names."""
+        return dict(self._link_names)
+
     def hand_in_contact(self) -> bool:
         """True when any robot body (links and tool) touches a human body: the hand sphere,
         the forearm capsule, or the whole-arm bodies."""
