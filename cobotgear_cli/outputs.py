@@ -13,6 +13,7 @@ from typing import Any
 import pandas as pd
 
 from cobotgear_cli import __version__
+from cobotgear_cli.precision import CSV_DECIMALS, csv_text
 
 _PACKAGES = (
     "pybullet",
@@ -48,8 +49,9 @@ def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
 
 
-def atomic_write_csv(path: Path, df: pd.DataFrame) -> None:
-    atomic_write_text(path, df.to_csv(index=False, lineterminator="\n"))
+def atomic_write_csv(path: Path, df: pd.DataFrame, decimals: int | None = CSV_DECIMALS) -> None:
+    """A CSV at the tool's one precision (``precision.py``)."""
+    atomic_write_text(path, csv_text(df, decimals))
 
 
 def package_versions() -> dict[str, str]:
@@ -62,8 +64,14 @@ def package_versions() -> dict[str, str]:
     return out
 
 
+#: What "dirty" means: a tracked file differs, other than the outputs that ``make
+#: reproduce-figures`` rewrites itself (``results/`` and the claims block of README.md).
+_SOURCE = (".", ":(exclude)results", ":(exclude)README.md")
+
+
 def git_commit() -> str | None:
-    """The commit of the checkout the package runs from, when there is one."""
+    """The commit of the checkout the package runs from, with ``-dirty`` when a tracked
+    file other than ``results/`` and README.md differs from it."""
     root = Path(__file__).resolve().parent.parent
     try:
         res = subprocess.run(
@@ -79,7 +87,7 @@ def git_commit() -> str | None:
     if res.returncode != 0 or not commit:
         return None
     dirty = subprocess.run(
-        ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+        ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no", "--", *_SOURCE],
         capture_output=True,
         text=True,
         timeout=5,

@@ -19,8 +19,6 @@ class ReportParts:
     part was not run)."""
 
     out: Path
-    wall_s: float
-    commit: str
     gains: str
     claims_md: str
     task_claims_md: str = ""
@@ -118,7 +116,9 @@ def results_readme(r: ReportParts) -> str:
     return f"""# Results
 
 Everything in this directory was written by `cobotgear reproduce --out {r.out}`
-(`make reproduce-figures`) in {r.wall_s:.1f} s of wall time, at commit `{r.commit}`.
+(`make reproduce-figures`); the commit and package versions are in each `experiment.json`
+(this file holds no time or commit, so that a rerun on another machine gives the same
+bytes). Numbers in the CSVs have 6 decimals (docs/interpretation.md, "Output precision").
 Positions are in UR's base frame (m). Redraw any figure from its CSVs with
 `cobotgear figures <dir>`.
 
@@ -145,10 +145,7 @@ Per-placement numbers: `claims.csv`; per-run numbers: `*/summary.csv`.
 
 def claims_block(r: ReportParts) -> str:
     """The block between the markers of the repository's README."""
-    block = (
-        f"{r.claims_md}\n\nGains: {r.gains}. "
-        f"Measured by `make reproduce-figures` ({r.wall_s:.1f} s)."
-    )
+    block = f"{r.claims_md}\n\nGains: {r.gains}. Measured by `make reproduce-figures`."
     if r.task_claims_md:
         block += f"\n\nSections IV and V (human in the loop):\n\n{r.task_claims_md}"
     if r.fault_md:

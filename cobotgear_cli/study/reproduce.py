@@ -25,7 +25,7 @@ from cobotgear_cli.analysis.comparison import comparison
 from cobotgear_cli.analysis.task_claims import task_claims
 from cobotgear_cli.config import ExperimentConfig, experiment_path, load_config
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES
-from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, git_commit
+from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text
 from cobotgear_cli.report.evaluation import comparison_markdown
 from cobotgear_cli.report.figures import draw_all
 from cobotgear_cli.report.readme import (
@@ -104,12 +104,25 @@ def _section3(out: Path, workers: int, progress: Progress | None):
     return cfg, check_all(theta, dat, type1, paper)
 
 
+def repository_readme(out: Path) -> Path | None:
+    """The checkout's README.md when ``out`` is the checkout's own ``results/`` (what
+    ``make reproduce-figures`` writes), else None: ``reproduce --out DIR`` writes only
+    under DIR."""
+    root = Path(__file__).resolve().parents[2]
+    readme = root / "README.md"
+    if readme.is_file() and out.resolve() == (root / "results").resolve():
+        return readme
+    return None
+
+
 def run_reproduce(
     out: Path,
     workers: int,
     progress: Progress | None = None,
     readme: Path | None = None,
 ) -> ReproduceResult:
+    """Everything under ``out``; the claims block of ``readme`` (default: the checkout's
+    README.md, only when ``out`` is the checkout's ``results/``) is updated last."""
     t0 = time.perf_counter()
     cfg, claims = _section3(out, workers, progress)
     tasks = [name for name in TASKS if experiment_path(name).is_file()]
@@ -141,8 +154,6 @@ def run_reproduce(
 
     parts = ReportParts(
         out=out,
-        wall_s=wall,
-        commit=git_commit() or "n/a",
         gains=gains_text(cfg.controller),
         claims_md=claims_markdown(claims),
         task_claims_md=task_markdown(t_claims) if t_claims else "",
@@ -153,5 +164,7 @@ def run_reproduce(
         fault_md=fault_md,
     )
     atomic_write_text(out / "README.md", results_readme(parts))
-    update_block(readme or Path("README.md"), claims_block(parts))
+    target = readme or repository_readme(out)
+    if target is not None:
+        update_block(target, claims_block(parts))
     return ReproduceResult(tuple(claims), wall, out, tuple(t_claims))

@@ -78,7 +78,8 @@ def run_calibration(candidates: int, seed: int, out: Path, workers: int) -> None
         cfg.sim.control_period_s,
     )
     rows = [{"failures": c.failures, "penalty": c.score, **c.gains} for c in ranked]
-    atomic_write_csv(out / "candidates.csv", pd.DataFrame(rows))
+    # the gains are the search's inputs: written exactly, not at the 1e-6 of measurements
+    atomic_write_csv(out / "candidates.csv", pd.DataFrame(rows), decimals=None)
     # The surrogate has no links and an ideal arm: re-check the best few in PyBullet and
     # keep the one with the fewest failed claims there (ties: the surrogate's order).
     checked = []
