@@ -1,5 +1,6 @@
-"""The CLI's one error boundary: the project's errors become one line on stderr and exit
-code 2; an interruption prints what is on disk and how to finish, and exits with 130."""
+"""The CLI's one error boundary: the project's errors and any OSError (a full disk, a
+read-only output folder) become one line on stderr and exit code 2; an interruption
+prints what is on disk and how to finish, and exits with 130."""
 
 from __future__ import annotations
 
@@ -14,6 +15,13 @@ from cobotgear_cli.errors import CobotGearError, Interrupted
 F = TypeVar("F", bound=Callable[..., object])
 
 RESUME_HINT = "re-run the same command with --resume to finish"
+
+
+def os_error_line(exc: OSError) -> str:
+    """One line for an OSError: the file and the system's reason."""
+    where = exc.filename if exc.filename is not None else "output"
+    reason = exc.strerror or str(exc) or type(exc).__name__
+    return f"{where}: {reason}"
 
 
 def fail(message: str) -> None:
@@ -33,6 +41,8 @@ def boundary(fn: F) -> F:
             raise typer.Exit(130) from None
         except CobotGearError as exc:
             fail(str(exc))
+        except OSError as exc:  # a full disk, a file too large, a read-only --out, ...
+            fail(os_error_line(exc))
         return None
 
     return wrapper  # type: ignore[return-value]

@@ -10,7 +10,7 @@ from typing import Annotated, Any
 import typer
 
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES
-from cobotgear_cli.errors import CobotGearError
+from cobotgear_cli.errors import ConfigError, InputFileError
 
 DEFAULT_WORKERS = max(1, min(os.cpu_count() or 1, 8))
 
@@ -21,7 +21,11 @@ SetOpt = Annotated[
     list[str] | None,
     typer.Option("--set", help="override KEY=VALUE, dotted key and TOML value; repeatable"),
 ]
-SeedOpt = Annotated[int | None, typer.Option("--seed", help="seed (default: the config's)")]
+SEED_MAX = 2**32 - 1
+SeedOpt = Annotated[
+    int | None,
+    typer.Option("--seed", min=0, max=SEED_MAX, help="seed (default: the config's)"),
+]
 OutOpt = Annotated[Path | None, typer.Option("--out", help="output directory")]
 ControllerOpt = Annotated[
     str | None,
@@ -37,6 +41,37 @@ RenderOpt = Annotated[
 WorkersOpt = Annotated[
     int, typer.Option("--workers", min=1, help="parallel processes (default: all cores)")
 ]
+#: ``--workers`` above this many processes per core needs ``--workers-max``.
+WORKERS_PER_CORE = 4
+DEFAULT_WORKERS_MAX = WORKERS_PER_CORE * (os.cpu_count() or 1)
+WorkersMaxOpt = Annotated[
+    int,
+    typer.Option(
+        "--workers-max",
+        min=1,
+        help=f"cap of --workers (default: {WORKERS_PER_CORE}x the cores, {DEFAULT_WORKERS_MAX})",
+    ),
+]
+
+
+def note(message: str) -> None:
+    typer.secho(f"note: {message}", fg=typer.colors.YELLOW, err=True)
+
+
+def cap_workers(workers: int, workers_max: int, jobs: int | None = None) -> int:
+    """``--workers`` capped at ``--workers-max`` and at the number of useful jobs, with a
+    note on stderr when it was lowered."""
+    n = workers
+    if n > workers_max:
+        n = workers_max
+        note(
+            f"--workers {workers} capped at {n} ({WORKERS_PER_CORE}x the {os.cpu_count()} "
+            "cores; raise it with --workers-max)"
+        )
+    if jobs is not None and n > max(1, jobs):
+        note(f"--workers {n} lowered to {max(1, jobs)}: only {jobs} run(s) to simulate")
+        n = max(1, jobs)
+    return n
 
 
 def flag_values(render: bool, controller: str | None) -> dict[str, Any]:
@@ -53,7 +88,26 @@ def parse_values(text: str | None) -> list[float] | None:
     """``--values 35,40,45`` as numbers (None when not given)."""
     if text is None:
         return None
+    items = [v.strip() for v in text.split(",")]
+    if any(not v for v in items):
+        raise ConfigError(f"--values {text!r}: an empty item (two commas, or one at an end)")
     try:
-        return [float(v) for v in text.split(",") if v.strip()]
+        return [float(v) for v in items]
     except ValueError:
-        raise CobotGearError(f"--values {text!r}: expected numbers separated by commas") from None
+        raise ConfigError(f"--values {text!r}: expected numbers separated by commas") from None
+
+
+def check_out(out: Path | None) -> None:
+    """Refuse an ``--out`` that is a file, or a folder that cannot be written, before
+    anything runs (InputFileError naming it)."""
+    if out is None:
+        return
+    if out.exists() and not out.is_dir():
+        raise InputFileError(f"--out {out}: exists and is not a directory")
+    probe = out
+    while not probe.exists():
+        probe = probe.parent
+    if not probe.is_dir():
+        raise InputFileError(f"--out {out}: {probe} is not a directory")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise InputFileError(f"--out {out}: {probe} is not writable")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -12,6 +11,7 @@ import typer
 from cobotgear_cli.cli.boundary import boundary
 from cobotgear_cli.cli.options import (
     DEFAULT_WORKERS,
+    DEFAULT_WORKERS_MAX,
     ConfigOpt,
     ControllerOpt,
     OutOpt,
@@ -19,10 +19,14 @@ from cobotgear_cli.cli.options import (
     ResumeOpt,
     SeedOpt,
     SetOpt,
+    WorkersMaxOpt,
     WorkersOpt,
+    cap_workers,
+    check_out,
     flag_values,
     parse_values,
 )
+from cobotgear_cli.cli.progress import progress
 
 if TYPE_CHECKING:
     from cobotgear_cli.study.experiment import ExperimentRequest
@@ -56,17 +60,19 @@ TASK_COLUMNS = [
 ]
 
 
-def _experiment(req: ExperimentRequest) -> None:
+def _experiment(req: ExperimentRequest, workers_max: int) -> None:
     """Plan, run with a progress bar, and print the summary of one request."""
     from cobotgear_cli.study.experiment import plan_request, run_experiment, runs_to_do
 
     t0 = time.perf_counter()
+    check_out(req.out)
     p = plan_request(req)
     label = f"{p.experiment} {'sweep ' + p.sweep if p.sweep != 'none' else 'run'}"
     todo = runs_to_do(p, req.resume)
-    with typer.progressbar(length=todo, label=label, file=sys.stderr) as bar:
+    workers = cap_workers(req.workers, workers_max, todo)
+    with progress(label, todo) as bar:
         done = run_experiment(
-            p, workers=req.workers, resume=req.resume, on_done=lambda _s: bar.update(1)
+            p, workers=workers, resume=req.resume, on_done=lambda _s: bar.update(1)
         )
     df = done.result.summary
     is_task = bool(p.runs) and p.runs[0].config.task.kind != "point_to_point"
@@ -87,6 +93,7 @@ def _run_command(name: str, doc: str):
         seed: SeedOpt = None,
         out: OutOpt = None,
         workers: WorkersOpt = DEFAULT_WORKERS,
+        workers_max: WorkersMaxOpt = DEFAULT_WORKERS_MAX,
         render: RenderOpt = False,
         resume: ResumeOpt = False,
         controller: ControllerOpt = None,
@@ -103,7 +110,8 @@ def _run_command(name: str, doc: str):
                 out=out,
                 workers=workers,
                 resume=resume,
-            )
+            ),
+            workers_max,
         )
 
     command.__doc__ = doc
@@ -121,6 +129,7 @@ def sweep(
     seed: SeedOpt = None,
     out: OutOpt = None,
     workers: WorkersOpt = DEFAULT_WORKERS,
+    workers_max: WorkersMaxOpt = DEFAULT_WORKERS_MAX,
     resume: ResumeOpt = False,
     controller: ControllerOpt = None,
 ) -> None:
@@ -139,7 +148,8 @@ def sweep(
             sweep_values=parse_values(values),
             workers=workers,
             resume=resume,
-        )
+        ),
+        workers_max,
     )
 
 

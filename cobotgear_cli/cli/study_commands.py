@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import sys
 import time
 from pathlib import Path
 from typing import Annotated
@@ -11,41 +10,32 @@ from typing import Annotated
 import typer
 
 from cobotgear_cli.cli.boundary import boundary
-from cobotgear_cli.cli.options import DEFAULT_WORKERS, ResumeOpt, WorkersOpt
+from cobotgear_cli.cli.options import (
+    DEFAULT_WORKERS,
+    DEFAULT_WORKERS_MAX,
+    SEED_MAX,
+    ResumeOpt,
+    WorkersMaxOpt,
+    WorkersOpt,
+    cap_workers,
+    check_out,
+)
+from cobotgear_cli.cli.progress import PhaseProgress, progress
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES
-
-
-class _PhaseBars:
-    """One progress bar per phase of ``reproduce`` (a new bar when the label changes)."""
-
-    def __init__(self) -> None:
-        self.label: str | None = None
-        self.bar = None
-
-    def __call__(self, label: str, done: int, total: int) -> None:
-        if label != self.label:
-            if self.bar is not None:
-                self.bar.__exit__(None, None, None)
-            self.bar = typer.progressbar(length=total, label=f"{label:<17}", file=sys.stderr)
-            self.bar.__enter__()
-            self.label = label
-        self.bar.update(1)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.__exit__(None, None, None)
-            self.bar = None
 
 
 @boundary
 def reproduce(
     out: Annotated[Path, typer.Option("--out", help="results directory")] = Path("results"),
     workers: WorkersOpt = DEFAULT_WORKERS,
+    workers_max: WorkersMaxOpt = DEFAULT_WORKERS_MAX,
 ) -> None:
     """Run every experiment, draw every figure, and write the claims table (results/README.md)."""
     from cobotgear_cli.study.reproduce import run_reproduce
 
-    bars = _PhaseBars()
+    check_out(out)
+    workers = cap_workers(workers, workers_max)
+    bars = PhaseProgress()
     try:
         res = run_reproduce(out=out, workers=workers, progress=bars)
     finally:
@@ -70,7 +60,8 @@ def evaluate(
         str, typer.Option("--controllers", help="comma-separated controller names")
     ] = ",".join(CONTROLLER_NAMES),
     workers: WorkersOpt = DEFAULT_WORKERS,
-    seed: Annotated[int, typer.Option("--seed")] = 0,
+    workers_max: WorkersMaxOpt = DEFAULT_WORKERS_MAX,
+    seed: Annotated[int, typer.Option("--seed", min=0, max=SEED_MAX)] = 0,
     out: Annotated[Path, typer.Option("--out")] = Path("results/evaluation"),
     scheduler: Annotated[
         str | None, typer.Option("--scheduler", help="Dask scheduler, tcp://HOST:PORT")
@@ -81,9 +72,11 @@ def evaluate(
     from cobotgear_cli.study.evaluate import evaluate as run_evaluation
 
     names = tuple(c.strip() for c in controllers.split(",") if c.strip())
+    check_out(out)
     t0 = time.perf_counter()
     total = episodes * len(names)
-    with typer.progressbar(length=total, label="episodes", file=sys.stderr, show_eta=True) as bar:
+    workers = cap_workers(workers, workers_max, total + 1)  # + the baseline
+    with progress("episodes", total) as bar:
         df = run_evaluation(
             task=task,
             episodes=episodes,
@@ -107,11 +100,15 @@ def evaluate(
 def faults(
     out: Annotated[Path, typer.Option("--out", help="output directory")] = Path("results/faults"),
     workers: WorkersOpt = DEFAULT_WORKERS,
+    workers_max: WorkersMaxOpt = DEFAULT_WORKERS_MAX,
 ) -> None:
     """Run every tracking-fault type on the triangle task and tabulate the safe stops."""
     from cobotgear_cli.study.faults import run_faults
 
-    df = run_faults(out=out, workers=workers)
+    check_out(out)
+    workers = cap_workers(workers, workers_max)
+    with progress("faults", None):
+        df = run_faults(out=out, workers=workers)
     typer.echo(df.to_string(index=False, float_format=lambda v: f"{v:.4f}"))
     typer.echo(f"wrote {out}/faults.csv and {out}/faults.md")
 
@@ -124,21 +121,26 @@ def bench(
     """Measure controller and loop cost as ratios against their bare floors."""
     from cobotgear_cli.study.bench import run_bench
 
-    res = run_bench(repeats=repeats)
+    with progress("bench", None):
+        res = run_bench(repeats=repeats)
     typer.echo(json.dumps(res.as_dict(), indent=2) if as_json else res.report())
 
 
 @boundary
 def calibrate(
     candidates: Annotated[int, typer.Option("--candidates", min=1)] = 200,
-    seed: Annotated[int, typer.Option("--seed")] = 0,
+    seed: Annotated[int, typer.Option("--seed", min=0, max=SEED_MAX)] = 0,
     out: Annotated[Path, typer.Option("--out")] = Path("results/calibration"),
     workers: WorkersOpt = DEFAULT_WORKERS,
+    workers_max: WorkersMaxOpt = DEFAULT_WORKERS_MAX,
 ) -> None:
     """Search the uncalibrated gains against claims C1-C4 (see docs/calibration.md)."""
     from cobotgear_cli.study.calibration.run import run_calibration
 
-    run_calibration(candidates=candidates, seed=seed, out=out, workers=workers)
+    check_out(out)
+    workers = cap_workers(workers, workers_max)
+    with progress("calibrate", None):
+        run_calibration(candidates=candidates, seed=seed, out=out, workers=workers)
 
 
 def register(app: typer.Typer) -> None:

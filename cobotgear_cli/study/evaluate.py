@@ -23,7 +23,7 @@ from cobotgear_cli.errors import ConfigError, Interrupted
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_json
 from cobotgear_cli.sim.setup import human_motion
 from cobotgear_cli.study.episodes import Episode, episode_jobs
-from cobotgear_cli.study.executor import run_ordered
+from cobotgear_cli.study.executor import check_scheduler, run_ordered
 from cobotgear_cli.study.resume import finished_episode_rows
 from cobotgear_cli.study.road import RunSpec, simulate_baseline, simulate_run
 
@@ -112,6 +112,8 @@ def evaluate(
     """Run the paired episodes and write evaluation.csv, comparison.csv/.md and (with
     ``report``) the figures under ``out``; returns the evaluation table."""
     _check(task, episodes, controllers)
+    if scheduler:
+        check_scheduler(scheduler)
     jobs = episode_jobs(task, episodes, controllers, seed)
     for job in jobs[: len(controllers)]:  # validate the episode configs before writing
         cfg = _episode_config(job)

@@ -1,9 +1,19 @@
 """The one executor of the study layer: run jobs in this process, in worker processes, or
 on a Dask cluster, and hand each result back in submission order, so that the files
-written from them do not depend on the backend or the worker count."""
+written from them do not depend on the backend or the worker count.
+
+Worker processes die with their parent (Linux ``PR_SET_PDEATHSIG``): a SIGKILL of the
+command leaves no process behind. A Dask address is checked before anything runs, and an
+unreachable scheduler is refused within ``DASK_CONNECT_TIMEOUT_S``.
+"""
 
 from __future__ import annotations
 
+import ctypes
+import os
+import re
+import signal
+import sys
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from typing import TypeVar
@@ -12,6 +22,32 @@ from cobotgear_cli.errors import ConfigError
 
 J = TypeVar("J")
 R = TypeVar("R")
+
+#: Seconds to wait for a Dask scheduler before refusing it.
+DASK_CONNECT_TIMEOUT_S = 5.0
+_ADDRESS = re.compile(r"^(tcp|tls)://[A-Za-z0-9_.\-]+:(\d{1,5})$")
+_PR_SET_PDEATHSIG = 1
+
+
+def check_scheduler(address: str) -> None:
+    """ConfigError unless ``address`` reads ``tcp://HOST:PORT`` (or ``tls://``)."""
+    m = _ADDRESS.match(address)
+    if m is None or not 1 <= int(m.group(2)) <= 65535:
+        raise ConfigError(f"--scheduler {address!r}: expected a Dask address tcp://HOST:PORT")
+
+
+def die_with_parent(parent_pid: int) -> None:
+    """Pool initializer: ask Linux to SIGKILL this worker when its parent dies (and exit at
+    once if the parent is already gone). A no-op elsewhere."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent_pid:
+        os._exit(1)
 
 
 def run_ordered(
@@ -23,16 +59,20 @@ def run_ordered(
     """Yield ``(job, fn(job))`` in the order of ``jobs``.
 
     ``scheduler`` (a Dask address, ``tcp://HOST:PORT``) takes precedence over ``workers``;
-    with ``workers <= 1`` or a single job everything runs in this process. Worker processes
-    are shut down (pending jobs cancelled) when the caller stops early or is interrupted.
+    with ``workers <= 1`` or a single job everything runs in this process, and never more
+    processes start than there are jobs. Worker processes are shut down (pending jobs
+    cancelled) when the caller stops early or is interrupted.
     """
+    workers = min(workers, len(jobs))
     if scheduler:
         yield from _dask(fn, jobs, scheduler)
-    elif workers <= 1 or len(jobs) <= 1:
+    elif workers <= 1:
         for job in jobs:
             yield job, fn(job)
     else:
-        ex = ProcessPoolExecutor(max_workers=workers)
+        ex = ProcessPoolExecutor(
+            max_workers=workers, initializer=die_with_parent, initargs=(os.getpid(),)
+        )
         try:
             yield from zip(jobs, ex.map(fn, jobs, chunksize=1), strict=True)
         finally:
@@ -40,13 +80,21 @@ def run_ordered(
 
 
 def _dask(fn: Callable[[J], R], jobs: Sequence[J], scheduler: str) -> Iterator[tuple[J, R]]:
+    check_scheduler(scheduler)
     try:
         from dask.distributed import Client
     except ImportError:
         raise ConfigError(
             f"scheduler {scheduler}: needs dask.distributed (pip install 'distributed')"
         ) from None
-    with Client(scheduler) as client:
+    try:
+        client = Client(scheduler, timeout=DASK_CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError) as exc:
+        raise ConfigError(
+            f"--scheduler {scheduler}: no Dask scheduler answered within "
+            f"{DASK_CONNECT_TIMEOUT_S:g} s ({type(exc).__name__})"
+        ) from None
+    with client:
         futures = client.map(fn, list(jobs), pure=False)
         for job, fut in zip(jobs, futures, strict=True):  # submission order: deterministic
             yield job, fut.result()

@@ -1,0 +1,92 @@
+"""Progress on stderr: a bar in a terminal; outside one (a log, CI, a pipe), one line at
+least every ``HEARTBEAT_S`` seconds, so that a long command is never silent for long."""
+
+from __future__ import annotations
+
+import sys
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Protocol
+
+import typer
+
+#: Seconds between two progress lines outside a terminal (the promise is "at least every 10 s").
+HEARTBEAT_S = 5.0
+
+
+class Updater(Protocol):
+    def update(self, n: int) -> None: ...
+
+
+class _Lines:
+    """Counts updates; a daemon thread prints ``label: k/n, t s`` every ``period_s``."""
+
+    def __init__(self, label: str, total: int | None, period_s: float):
+        self.label, self.total, self.period_s = label, total, period_s
+        self.done = 0
+        self.t0 = time.monotonic()
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._beat, daemon=True)
+
+    def line(self) -> str:
+        count = f"{self.done}/{self.total}" if self.total is not None else "running"
+        return f"{self.label}: {count}, {time.monotonic() - self.t0:.0f} s"
+
+    def _beat(self) -> None:
+        while not self._stop.wait(self.period_s):
+            typer.echo(self.line(), err=True)
+
+    def update(self, n: int = 1) -> None:
+        self.done += n
+
+    def __enter__(self) -> _Lines:
+        typer.echo(self.line(), err=True)
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join()
+        typer.echo(self.line(), err=True)
+
+
+def _is_terminal() -> bool:
+    return sys.stderr.isatty()
+
+
+@contextmanager
+def progress(label: str, total: int | None, period_s: float = HEARTBEAT_S) -> Iterator[Updater]:
+    """A progress bar (terminal) or periodic lines (elsewhere); ``total`` None: no count."""
+    if _is_terminal() and total is not None:
+        with typer.progressbar(length=total, label=label, file=sys.stderr) as bar:
+            yield bar
+    elif _is_terminal():
+        yield _Lines(label, None, period_s)  # interactive: the command prints its own output
+    else:
+        with _Lines(label, total, period_s) as lines:
+            yield lines
+
+
+class PhaseProgress:
+    """One progress per phase of ``reproduce`` (a new one when the label changes)."""
+
+    def __init__(self) -> None:
+        self.label: str | None = None
+        self._cm = None
+        self._bar: Updater | None = None
+
+    def __call__(self, label: str, done: int, total: int) -> None:
+        if label != self.label:
+            self.close()
+            self._cm = progress(f"{label:<17}", total)
+            self._bar = self._cm.__enter__()
+            self.label = label
+        if self._bar is not None and done:
+            self._bar.update(1)
+
+    def close(self) -> None:
+        if self._cm is not None:
+            self._cm.__exit__(None, None, None)
+            self._cm = self._bar = None
