@@ -14,6 +14,7 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
+from cobotgear_cli.config.relevance import check_used, leaf_keys
 from cobotgear_cli.config.schema import ExperimentConfig
 from cobotgear_cli.errors import ConfigError
 
@@ -125,17 +126,21 @@ def config_from_dict(
     ExperimentConfig."""
     data = _deep_copy(data)
     src = source
+    set_keys: list[str] = []
     for item in overrides:
         key, value = parse_set(item)
+        set_keys.extend(leaf_keys(key, value))
         _apply(data, key, value)
         src = f"{source} with --set"
     for key, value in (values or {}).items():
         _apply(data, key, _deep_copy(value))
         src = f"{source} with {key}"
     try:
-        return ExperimentConfig.model_validate(data)
+        config = ExperimentConfig.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(_format_error(exc, src)) from None
+    check_used(config, set_keys)
+    return config
 
 
 def with_value(config: ExperimentConfig, key: str, value: Any) -> ExperimentConfig:

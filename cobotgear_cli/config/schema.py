@@ -28,6 +28,21 @@ def _finite_vec(v: Vec3) -> Vec3:
     return v
 
 
+#: Hand positions farther than this from the robot base (m) are refused (a UR10 reaches
+#: 1.3 m; a number like 1e308 is a typo, and breaks the physics).
+WORKSPACE_RADIUS_M = 3.0
+
+
+def _hand_vec(v: Vec3) -> Vec3:
+    _finite_vec(v)
+    dist = math.hypot(*v)
+    if dist > WORKSPACE_RADIUS_M:
+        raise ValueError(
+            f"{list(v)} is {dist:.3g} m from the robot base (at most {WORKSPACE_RADIUS_M} m)"
+        )
+    return v
+
+
 class ExperimentMeta(_Model):
     """Name and default seed of an experiment."""
 
@@ -147,7 +162,7 @@ class Placement(_Model):
     position: Vec3
     figure: str = ""
 
-    _v = field_validator("position")(_finite_vec)
+    _v = field_validator("position")(_hand_vec)
 
 
 class Reach(_Model):
@@ -158,7 +173,7 @@ class Reach(_Model):
     duration_s: float = Field(gt=0.05, le=30.0)
     dwell_s: float = Field(0.0, ge=0.0, le=600.0)
 
-    _v = field_validator("target")(_finite_vec)
+    _v = field_validator("target")(_hand_vec)
 
 
 class RandomReaches(_Model):
@@ -173,6 +188,8 @@ class RandomReaches(_Model):
     dwell_max_s: float = Field(2.0, ge=0.0, le=600.0)
     horizon_s: float = Field(120.0, gt=0.0, le=3600.0)
 
+    _v = field_validator("box_min", "box_max")(_hand_vec)
+
 
 class HumanConfig(_Model):
     """The human: a hand sphere and a forearm capsule, and how the hand moves."""
@@ -185,6 +202,9 @@ class HumanConfig(_Model):
     reaches: tuple[Reach, ...] = ()
     random: RandomReaches = RandomReaches()
     replay_csv: str | None = None
+    replay_max_mb: float = Field(
+        50.0, gt=0.0, le=10000.0, description="size limit of the replay file, MB"
+    )
     max_speed_mps: float = Field(1.6, gt=0.0, le=10.0, description="peak hand speed allowed")
     forearm: bool = True
     forearm_radius_m: float = Field(0.035, gt=0.0, le=0.3)
@@ -197,10 +217,13 @@ class HumanConfig(_Model):
     )
     push_max_n: float = Field(40.0, ge=0.0, le=1000.0, description="push force cap, N")
 
+    @field_validator("position", "rest")
+    @classmethod
+    def _in_workspace(cls, v: Vec3 | None) -> Vec3 | None:
+        return None if v is None else _hand_vec(v)
+
     @model_validator(mode="after")
     def _some(self) -> HumanConfig:
-        if self.position is not None:
-            _finite_vec(self.position)
         if self.motion == "static" and self.position is None and not self.placements:
             raise ValueError("give human.position or at least one [[human.placements]]")
         if self.motion == "reaches" and not self.reaches:

@@ -7,7 +7,8 @@ Motion sources (``human.motion`` in the config):
   targets and back, each with a dwell time;
 - ``random``: reaches to random targets at random times, reproducible from the seed;
 - ``replay``: a recorded trajectory from CSV (``t,x,y,z`` and optional
-  ``elbow_x,elbow_y,elbow_z``, base frame, m and s), linearly interpolated.
+  ``elbow_x,elbow_y,elbow_z``, base frame, m and s), linearly interpolated
+  (``sim/replay.py``).
 
 The elbow (for the forearm capsule) is the hand plus a fixed offset in the base frame,
 unless the replay file gives it.
@@ -16,16 +17,16 @@ unless the replay file gives it.
 from __future__ import annotations
 
 import bisect
-import csv
 import math
 from dataclasses import dataclass
 from itertools import pairwise
-from pathlib import Path
 from typing import Protocol
 
 import numpy as np
 
-from cobotgear_cli.errors import InputFileError
+from cobotgear_cli.sim.replay import REPLAY_ELBOW, REPLAY_REQUIRED, ReplayMotion, load_replay
+
+__all__ = ["REPLAY_ELBOW", "REPLAY_REQUIRED", "ReplayMotion", "load_replay"]
 
 Vec3 = tuple[float, float, float]
 
@@ -155,72 +156,3 @@ def random_reaches(
         out.append((t, target, dur, dwell))  # type: ignore[arg-type]
         t += 2.0 * dur + dwell + float(rng.exponential(mean_interval_s))
     return out
-
-
-class ReplayMotion:
-    """A recorded trajectory, linearly interpolated (held before the first and after the
-    last sample)."""
-
-    is_static = False
-
-    def __init__(self, t_s: np.ndarray, hand: np.ndarray, elbow: np.ndarray):
-        self.t = t_s
-        self.hand = hand
-        self.elbow = elbow
-
-    def _interp(self, arr: np.ndarray, t_s: float) -> np.ndarray:
-        return np.array([np.interp(t_s, self.t, arr[:, k]) for k in range(3)])
-
-    def position_at(self, t_s: float) -> np.ndarray:
-        return self._interp(self.hand, t_s)
-
-    def elbow_at(self, t_s: float) -> np.ndarray:
-        return self._interp(self.elbow, t_s)
-
-
-REPLAY_REQUIRED = ("t", "x", "y", "z")
-REPLAY_ELBOW = ("elbow_x", "elbow_y", "elbow_z")
-
-
-def load_replay(path: Path, elbow_offset: Vec3 = (0.0, 0.25, -0.1)) -> ReplayMotion:
-    """Parse a replay CSV; InputFileError names the file and the line of any problem."""
-    if not path.is_file():
-        raise InputFileError(f"{path}: replay file not found")
-    try:
-        with path.open(newline="", encoding="utf-8") as fh:
-            reader = csv.reader(fh)
-            try:
-                header = [h.strip() for h in next(reader)]
-            except StopIteration:
-                raise InputFileError(f"{path}: empty file (expected a header t,x,y,z)") from None
-            missing = [c for c in REPLAY_REQUIRED if c not in header]
-            if missing:
-                raise InputFileError(f"{path}:1: missing column(s) {', '.join(missing)}")
-            has_elbow = all(c in header for c in REPLAY_ELBOW)
-            cols = list(REPLAY_REQUIRED) + (list(REPLAY_ELBOW) if has_elbow else [])
-            idx = [header.index(c) for c in cols]
-            rows: list[list[float]] = []
-            for line_no, row in enumerate(reader, start=2):
-                if not row or all(not c.strip() for c in row):
-                    continue
-                if len(row) != len(header):
-                    raise InputFileError(
-                        f"{path}:{line_no}: expected {len(header)} fields, got {len(row)}"
-                    )
-                try:
-                    vals = [float(row[i]) for i in idx]
-                except ValueError:
-                    raise InputFileError(f"{path}:{line_no}: not a number in {row}") from None
-                if not all(math.isfinite(v) for v in vals):
-                    raise InputFileError(f"{path}:{line_no}: non-finite value in {row}")
-                if rows and vals[0] <= rows[-1][0]:
-                    raise InputFileError(f"{path}:{line_no}: time {vals[0]} s does not increase")
-                rows.append(vals)
-    except UnicodeDecodeError:
-        raise InputFileError(f"{path}: not a UTF-8 text file") from None
-    if len(rows) < 2:
-        raise InputFileError(f"{path}: needs at least two samples")
-    a = np.array(rows)
-    hand = a[:, 1:4]
-    elbow = a[:, 4:7] if has_elbow else hand + np.array(elbow_offset)
-    return ReplayMotion(a[:, 0], hand, elbow)

@@ -90,7 +90,7 @@ def human_motion(cfg: ExperimentConfig, scenario: Placement, seed: int) -> HandM
     if h.motion == "static":
         return StaticHand(scenario.position, h.elbow_offset)
     if h.motion == "replay":
-        return load_replay(Path(h.replay_csv or ""), h.elbow_offset)
+        return load_replay(Path(h.replay_csv or ""), h.elbow_offset, h.replay_max_mb)
     if h.motion == "reaches":
         reaches = [(r.start_s, r.target, r.duration_s, r.dwell_s) for r in h.reaches]
     else:

@@ -1,0 +1,71 @@
+"""Refusing ``--set`` items that change nothing: an empty table, or a key the chosen
+experiment does not read (``task.laps`` on point-to-point, ``human.reaches`` with a static
+hand, ``scene.*`` outside pick and place). A silently ignored override would let a user
+believe they ran something they did not."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from typing import Any
+
+from cobotgear_cli.config.schema import ExperimentConfig
+from cobotgear_cli.errors import ConfigError
+
+Used = Callable[[ExperimentConfig], bool]
+
+
+def _waypoint_task(c: ExperimentConfig) -> bool:
+    return c.task.kind != "pick_and_place" and bool(c.task.waypoints)
+
+
+#: (dotted key or table prefix, is it read by this config?, what reads it)
+RULES: tuple[tuple[str, Used, str], ...] = (
+    ("task.laps", _waypoint_task, "only a task with task.waypoints has laps"),
+    (
+        "task.goal",
+        lambda c: c.task.kind != "pick_and_place" and not c.task.waypoints,
+        "only point-to-point (no task.waypoints) has one goal",
+    ),
+    (
+        "task.waypoints",
+        lambda c: c.task.kind != "pick_and_place",
+        "pick and place takes its goals from the scene",
+    ),
+    ("scene", lambda c: c.task.kind == "pick_and_place", "only pick and place has a scene"),
+    ("human.reaches", lambda c: c.human.motion == "reaches", "read with human.motion = 'reaches'"),
+    ("human.random", lambda c: c.human.motion == "random", "read with human.motion = 'random'"),
+    ("human.replay_csv", lambda c: c.human.motion == "replay", "read with human.motion = 'replay'"),
+    (
+        "human.replay_max_mb",
+        lambda c: c.human.motion == "replay",
+        "read with human.motion = 'replay'",
+    ),
+)
+
+
+def leaf_keys(key: str, value: Any) -> Iterator[str]:
+    """The dotted keys a ``--set KEY=VALUE`` item sets (a table sets each of its keys);
+    ConfigError for an empty table anywhere in it."""
+    if isinstance(value, dict):
+        if not value:
+            raise ConfigError(f"--set {key}={{}}: an empty table changes nothing")
+        for k, v in value.items():
+            yield from leaf_keys(f"{key}.{k}", v)
+    else:
+        yield key
+
+
+def _matches(key: str, prefix: str) -> bool:
+    return key == prefix or key.startswith(prefix + ".")
+
+
+def check_used(config: ExperimentConfig, keys: list[str]) -> None:
+    """ConfigError naming the first key of ``keys`` that ``config`` does not read."""
+    for key in keys:
+        for prefix, used, why in RULES:
+            if _matches(key, prefix) and not used(config):
+                raise ConfigError(
+                    f"--set {key}: the {config.experiment.name} experiment does not use it "
+                    f"({why}; task.kind = {config.task.kind!r}, human.motion = "
+                    f"{config.human.motion!r}), so it would change nothing"
+                )
