@@ -15,7 +15,13 @@ import numpy as np
 import pandas as pd
 
 from cobotgear_cli.errors import InputFileError
-from cobotgear_cli.report.common import TRACE_COLUMNS, plt, read_csv, save_figure
+from cobotgear_cli.report.common import plt, save_figure
+from cobotgear_cli.report.traces import (
+    BASELINE_END_COLUMNS,
+    RUN_END_COLUMNS,
+    read_trace,
+    recorded_end_s,
+)
 
 AVOID_COLOUR = "tab:orange"
 FREE_COLOUR = "tab:blue"
@@ -46,10 +52,10 @@ def _shade(ax, trace: pd.DataFrame) -> None:
         ax.axvspan(a, b, color=FREE_COLOUR, alpha=0.25, lw=0)
 
 
-def _load(results_dir: Path, run_id: str) -> tuple[pd.DataFrame, pd.DataFrame]:
-    run = results_dir / "runs" / run_id
-    return read_csv(run / "trace.csv", TRACE_COLUMNS), read_csv(
-        run / "baseline_trace.csv", TRACE_COLUMNS
+def _load(results_dir: Path, row: pd.Series) -> tuple[pd.DataFrame, pd.DataFrame]:
+    run = results_dir / "runs" / str(row["run_id"])
+    return read_trace(run / "trace.csv", recorded_end_s(row, RUN_END_COLUMNS)), read_trace(
+        run / "baseline_trace.csv", recorded_end_s(row, BASELINE_END_COLUMNS)
     )
 
 
@@ -70,7 +76,7 @@ def draw_triangle(results_dir: Path, summary: pd.DataFrame) -> list[Path]:
     out: list[Path] = []
     for _, row in summary.iterrows():
         rid = str(row["run_id"])
-        tr, base = _load(results_dir, rid)
+        tr, base = _load(results_dir, row)
         fig = plt.figure(figsize=(12, 5))
         ax3 = fig.add_subplot(1, 2, 1, projection="3d")
         ax2 = fig.add_subplot(1, 2, 2)
@@ -153,7 +159,7 @@ def draw_pick_and_place(results_dir: Path, summary: pd.DataFrame) -> list[Path]:
     out: list[Path] = []
     for _, row in summary.iterrows():
         rid = str(row["run_id"])
-        tr, base = _load(results_dir, rid)
+        tr, base = _load(results_dir, row)
         fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
         for ax, df, title in (
             (axes[0], base, "without the human"),

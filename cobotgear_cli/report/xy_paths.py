@@ -12,7 +12,8 @@ import pandas as pd
 from matplotlib.patches import Circle
 
 from cobotgear_cli.errors import InputFileError
-from cobotgear_cli.report.common import SUMMARY_COLUMNS, TRACE_COLUMNS, plt, read_csv, save_figure
+from cobotgear_cli.report.common import SUMMARY_COLUMNS, plt, read_csv, save_figure
+from cobotgear_cli.report.traces import RUN_END_COLUMNS, read_trace, recorded_end_s
 
 _TITLES = {
     "theta_obs": ("Fig. 5 equivalent: path vs theta_OBS", "theta_obs_deg", "θ_OBS = {:g}°"),
@@ -27,8 +28,11 @@ def load_results(results_dir: Path) -> tuple[pd.DataFrame, dict[str, pd.DataFram
         raise InputFileError(f"{results_dir}: not a results directory")
     summary = read_csv(results_dir / "summary.csv", SUMMARY_COLUMNS)
     traces = {
-        rid: read_csv(results_dir / "runs" / str(rid) / "trace.csv", TRACE_COLUMNS)
-        for rid in summary["run_id"]
+        row["run_id"]: read_trace(
+            results_dir / "runs" / str(row["run_id"]) / "trace.csv",
+            recorded_end_s(row, RUN_END_COLUMNS),
+        )
+        for _, row in summary.iterrows()
     }
     return summary, traces
 
