@@ -7,19 +7,27 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: help install test lint format reproduce-figures bench calibrate clean
+.PHONY: help install constraints test lint format reproduce-figures bench calibrate clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | \
 		awk 'BEGIN {FS = ":.*## "}; {printf "  make %-18s %s\n", $$1, $$2}'
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --upgrade pip
-	$(BIN)/python -m pip install -e ".[dev]"
+	$(BIN)/python -m pip install -c constraints.txt -e ".[dev]"
 	@touch $(STAMP)
 
-install: $(STAMP) ## create .venv and install the package with dev extras
+install: $(STAMP) ## create .venv and install the package with dev extras, pinned by constraints.txt
+
+constraints: ## rewrite constraints.txt from what .venv has now (after an upgrade)
+	@test -x $(BIN)/python || { echo "no $(VENV): run make install first"; exit 1; }
+	@{ echo "# Versions the project was tested with (pip constraints, used by \`make install\`)."; \
+	  echo "# Regenerate after an upgrade: make constraints (pip freeze of .venv, without cobotgear)."; \
+	  $(BIN)/python -m pip freeze --exclude-editable | grep -v '^#' | grep -vi '^cobotgear'; \
+	} > constraints.txt
+	@echo "wrote constraints.txt ($$(grep -vc '^#' constraints.txt) packages)"
 
 lint: $(STAMP) ## ruff lint and format check
 	$(BIN)/ruff check .
