@@ -40,6 +40,11 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
             fh.write(data)
         os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the usual mode
         os.replace(tmp, path)
+    except OSError as exc:  # a full disk, a file too large: name the file it was for
+        Path(tmp).unlink(missing_ok=True)
+        if exc.filename is None:
+            raise OSError(exc.errno, exc.strerror, str(path)) from None
+        raise
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -69,10 +74,10 @@ def package_versions() -> dict[str, str]:
 _SOURCE = (".", ":(exclude)results", ":(exclude)README.md")
 
 
-def git_commit() -> str | None:
-    """The commit of the checkout the package runs from, with ``-dirty`` when a tracked
-    file other than ``results/`` and README.md differs from it."""
-    root = Path(__file__).resolve().parent.parent
+def git_commit(root: Path | None = None) -> str | None:
+    """The commit of the checkout the package runs from (or of ``root``), with ``-dirty``
+    when a tracked file other than ``results/`` and README.md differs from it."""
+    root = root or Path(__file__).resolve().parent.parent
     try:
         res = subprocess.run(
             ["git", "-C", str(root), "rev-parse", "HEAD"],

@@ -24,7 +24,7 @@ J = TypeVar("J")
 R = TypeVar("R")
 
 #: Seconds to wait for a Dask scheduler before refusing it.
-DASK_CONNECT_TIMEOUT_S = 5.0
+DASK_CONNECT_TIMEOUT_S = 3.0
 _ADDRESS = re.compile(r"^(tcp|tls)://[A-Za-z0-9_.\-]+:(\d{1,5})$")
 _PR_SET_PDEATHSIG = 1
 
