@@ -12,6 +12,7 @@ import csv
 import math
 import sys
 import time
+from array import array
 from collections.abc import Callable
 from pathlib import Path
 
@@ -37,10 +38,11 @@ class ReplayMotion:
     is_static = False
 
     def __init__(self, t_s: np.ndarray, hand: np.ndarray, elbow: np.ndarray):
-        self.t = t_s
+        # contiguous arrays: np.interp copies a strided one on every call (O(samples) per
+        # lookup: 10 000 lookups in a 1.4-million-sample file took 467 s, now milliseconds)
+        self.t = np.ascontiguousarray(t_s)
         self.hand = hand
         self.elbow = elbow
-        # contiguous columns: np.interp would copy a strided column on every call
         self._hand = [np.ascontiguousarray(hand[:, k]) for k in range(3)]
         self._elbow = [np.ascontiguousarray(elbow[:, k]) for k in range(3)]
 
@@ -119,14 +121,16 @@ def load_replay(
             except StopIteration:
                 raise InputFileError(f"{path}: empty file (expected a header t,x,y,z)") from None
             idx, has_elbow = _columns(path, header)
-            rows: list[list[float]] = []
+            flat = array("d")  # 8 bytes a number: a 50 MB file needs about 50 MB here
+            prev_t = -math.inf
             for line_no, row in enumerate(reader, start=2):
                 if not row or all(not c.strip() for c in row):
                     continue
                 vals = _row(path, line_no, row, idx, len(header))
-                if rows and vals[0] <= rows[-1][0]:
+                if vals[0] <= prev_t:
                     raise InputFileError(f"{path}:{line_no}: time {vals[0]} s does not increase")
-                rows.append(vals)
+                prev_t = vals[0]
+                flat.extend(vals)
                 if (
                     progress
                     and line_no % _CHECK_EVERY == 0
@@ -138,9 +142,10 @@ def load_replay(
                     )
     except UnicodeDecodeError:
         raise InputFileError(f"{path}: not a UTF-8 text file") from None
-    if len(rows) < 2:
+    width = len(idx)
+    if len(flat) < 2 * width:
         raise InputFileError(f"{path}: needs at least two samples")
-    a = np.array(rows)
+    a = np.frombuffer(flat, dtype=float).reshape(-1, width)
     hand = a[:, 1:4]
     elbow = a[:, 4:7] if has_elbow else hand + np.array(elbow_offset)
     return ReplayMotion(a[:, 0], hand, elbow)

@@ -62,3 +62,11 @@ def test_the_shipped_example_is_a_valid_replay():
     assert m.t[0] == 0.0 and m.t[-1] >= 25.0
     assert np.allclose(m.position_at(0.0), (0.0, 1.25, 0.6))
     assert m.position_at(5.5)[1] < 1.0  # the first reach is in the shared area
+
+
+def test_lookups_use_contiguous_arrays(tmp_path):
+    """np.interp copies a strided array on every call: a lookup would cost O(samples)."""
+    m = load_replay(_write(tmp_path / "r.csv", 100))
+    for arr in (m.t, *m._hand, *m._elbow):
+        assert arr.flags["C_CONTIGUOUS"]
+    assert np.allclose(m.position_at(0.5), (0.0, 1.25, 0.6))
