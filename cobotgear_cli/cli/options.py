@@ -60,7 +60,7 @@ def note(message: str) -> None:
 
 def cap_workers(workers: int, workers_max: int, jobs: int | None = None) -> int:
     """``--workers`` capped at ``--workers-max`` and at the number of useful jobs, with a
-    note on stderr when it was lowered."""
+    note on stderr when it was lowered (none for the default count lowered to the jobs)."""
     n = workers
     if n > workers_max:
         n = workers_max
@@ -69,7 +69,8 @@ def cap_workers(workers: int, workers_max: int, jobs: int | None = None) -> int:
             "cores; raise it with --workers-max)"
         )
     if jobs is not None and n > max(1, jobs):
-        note(f"--workers {n} lowered to {max(1, jobs)}: only {jobs} run(s) to simulate")
+        if workers != DEFAULT_WORKERS:
+            note(f"--workers {n} lowered to {max(1, jobs)}: only {jobs} run(s) to simulate")
         n = max(1, jobs)
     return n
 

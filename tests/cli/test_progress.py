@@ -31,10 +31,15 @@ def test_in_a_terminal_no_lines_are_printed_without_a_count(capsys, monkeypatch)
         (1000, 8, None, 8, "capped at 8"),
         (1000, 2000, 6, 6, "only 6 run(s)"),
         (3, 8, 6, 3, None),
-        (4, 8, 0, 1, "only 0 run(s)"),
+        (1000, 8, 0, 1, "only 0 run(s)"),
     ],
 )
 def test_workers_are_capped_with_a_note(capsys, workers, workers_max, jobs, expected, note):
     assert options.cap_workers(workers, workers_max, jobs) == expected
     err = capsys.readouterr().err
     assert (note in err) if note else err == ""
+
+
+def test_the_default_count_is_lowered_quietly(capsys):
+    assert options.cap_workers(options.DEFAULT_WORKERS, 1000, 1) == 1
+    assert capsys.readouterr().err == ""
