@@ -1,4 +1,4 @@
-"""``reproduce``, ``evaluate``, ``faults``, ``bench`` and ``calibrate``."""
+"""``reproduce``, ``evaluate``, ``faults``, ``bench``, ``calibrate`` and ``ablate``."""
 
 from __future__ import annotations
 
@@ -29,6 +29,13 @@ def reproduce(
     out: Annotated[Path, typer.Option("--out", help="results directory")] = Path("results"),
     workers: WorkersOpt = DEFAULT_WORKERS,
     workers_max: WorkersMaxOpt = DEFAULT_WORKERS_MAX,
+    ablation: Annotated[
+        bool,
+        typer.Option(
+            "--ablation/--no-ablation",
+            help="also run `cobotgear ablate` into OUT/ablation (about 12x section III)",
+        ),
+    ] = True,
 ) -> None:
     """Run every experiment, draw every figure, and write the claims table (results/README.md)."""
     from cobotgear_cli.study.reproduce import run_reproduce
@@ -37,7 +44,7 @@ def reproduce(
     workers = cap_workers(workers, workers_max)
     bars = PhaseProgress()
     try:
-        res = run_reproduce(out=out, workers=workers, progress=bars)
+        res = run_reproduce(out=out, workers=workers, progress=bars, ablation=ablation)
     finally:
         bars.close()
     held = sum(c.holds for c in res.claims)
@@ -90,6 +97,15 @@ def evaluate(
         )
     wall = time.perf_counter() - t0
     typer.echo((out / "comparison.md").read_text())
+    stale = df.attrs.get("stale") or []
+    if stale:
+        typer.echo(f"moved {len(stale)} figure(s) it no longer draws to {stale[0].parent.parent}/")
+    if resume:
+        kept = int(df.attrs.get("kept", 0))
+        typer.echo(
+            f"resume: kept {kept} row(s) (same config_hash, evaluation.csv matching its "
+            f"manifest), reran {len(df) - kept}"
+        )
     typer.echo(
         f"{len(df)} rows in {out}/evaluation.csv, {wall:.1f} s "
         f"({len(df) / wall:.2f} episodes/s with {workers} workers)"
@@ -143,6 +159,34 @@ def calibrate(
         run_calibration(candidates=candidates, seed=seed, out=out, workers=workers)
 
 
+@boundary
+def ablate(
+    out: Annotated[Path, typer.Option("--out", help="ablation directory")] = Path(
+        "results/ablation"
+    ),
+    workers: WorkersOpt = DEFAULT_WORKERS,
+    workers_max: WorkersMaxOpt = DEFAULT_WORKERS_MAX,
+) -> None:
+    """Switch each reading of the paper back to the printed text (one at a time, then all)
+    and recheck every claim and the geometry suite: ablation.csv and ablation.md."""
+    from cobotgear_cli.study.ablation import run_ablation
+
+    check_out(out)
+    workers = cap_workers(workers, workers_max)
+    bars = PhaseProgress()
+    try:
+        table = run_ablation(out, workers, progress=bars)
+    finally:
+        bars.close()
+    for r in table.itertuples():
+        typer.echo(
+            f"{r.variant:<12} claims {r.claims_held}/{r.claims_total}, geometry "
+            f"{r.geometry_passed}/{r.geometry_total}, section III runs changed "
+            f"{r.changed_runs}/{r.section3_runs}"
+        )
+    typer.echo(f"wrote {out}/ablation.csv and {out}/ablation.md")
+
+
 def register(app: typer.Typer) -> None:
-    for command in (reproduce, evaluate, faults, bench, calibrate):
+    for command in (reproduce, evaluate, faults, bench, calibrate, ablate):
         app.command()(command)

@@ -5,42 +5,26 @@ UR's base frame (m). Loading and overrides: ``config/loading.py``.
 
 from __future__ import annotations
 
-import math
+from typing import Literal
 
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from cobotgear_cli.config.faults import FaultsConfig
+from cobotgear_cli.config.human_body import (
+    BODY_POINTS,
+    MocapConfig,
+    WholeArmConfig,
+    trackable_points,
+)
 from cobotgear_cli.config.tracker import TrackerConfig
+from cobotgear_cli.config.vectors import Vec3, finite_vec, hand_vec
 from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.controller.registry import check_name
-
-Vec3 = tuple[float, float, float]
 
 
 class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-def _finite_vec(v: Vec3) -> Vec3:
-    if not all(math.isfinite(x) for x in v):
-        raise ValueError("must be three finite numbers")
-    return v
-
-
-#: Hand positions farther than this from the robot base (m) are refused (a UR10 reaches
-#: 1.3 m; a number like 1e308 is a typo, and breaks the physics).
-WORKSPACE_RADIUS_M = 3.0
-
-
-def _hand_vec(v: Vec3) -> Vec3:
-    _finite_vec(v)
-    dist = math.hypot(*v)
-    if dist > WORKSPACE_RADIUS_M:
-        raise ValueError(
-            f"{list(v)} is {dist:.3g} m from the robot base (at most {WORKSPACE_RADIUS_M} m)"
-        )
-    return v
 
 
 class ExperimentMeta(_Model):
@@ -49,6 +33,11 @@ class ExperimentMeta(_Model):
     name: str
     description: str = ""
     seed: int = Field(0, ge=0, le=2**32 - 1)
+    checks: Literal["", "geometry"] = Field(
+        "",
+        description="'geometry': also simulate every run without the human and write the "
+        "geometry suite's pass/fail table (analysis/geometry.py)",
+    )
 
 
 class TaskConfig(_Model):
@@ -72,13 +61,13 @@ class TaskConfig(_Model):
     )
     stall_progress_m: float = Field(0.01, gt=0.0, le=1.0)
 
-    _v = field_validator("start", "goal")(_finite_vec)
+    _v = field_validator("start", "goal")(finite_vec)
 
     @field_validator("waypoints")
     @classmethod
     def _wps(cls, v: tuple[Vec3, ...]) -> tuple[Vec3, ...]:
         for w in v:
-            _finite_vec(w)
+            finite_vec(w)
         if v and len(v) < 2:
             raise ValueError("give at least two waypoints")
         return v
@@ -111,7 +100,7 @@ class RobotConfig(_Model):
         "default a = 1.4)",
     )
 
-    _v = field_validator("tool_offset")(_finite_vec)
+    _v = field_validator("tool_offset")(finite_vec)
 
 
 class SimConfig(_Model):
@@ -156,13 +145,21 @@ class SimConfig(_Model):
 
 
 class Placement(_Model):
-    """A named hand placement (centre, base frame, m)."""
+    """A named hand placement (centre, base frame, m); ``start`` and ``goal`` (m), when
+    given, replace the task's for this placement (the geometry suite's cases)."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9_\-]+$")
     position: Vec3
     figure: str = ""
+    start: Vec3 | None = None
+    goal: Vec3 | None = None
 
-    _v = field_validator("position")(_hand_vec)
+    _v = field_validator("position")(hand_vec)
+
+    @field_validator("start", "goal")
+    @classmethod
+    def _finite(cls, v: Vec3 | None) -> Vec3 | None:
+        return None if v is None else finite_vec(v)
 
 
 class Reach(_Model):
@@ -173,7 +170,7 @@ class Reach(_Model):
     duration_s: float = Field(gt=0.05, le=30.0)
     dwell_s: float = Field(0.0, ge=0.0, le=600.0)
 
-    _v = field_validator("target")(_hand_vec)
+    _v = field_validator("target")(hand_vec)
 
 
 class RandomReaches(_Model):
@@ -188,16 +185,23 @@ class RandomReaches(_Model):
     dwell_max_s: float = Field(2.0, ge=0.0, le=600.0)
     horizon_s: float = Field(120.0, gt=0.0, le=3600.0)
 
-    _v = field_validator("box_min", "box_max")(_hand_vec)
+    _v = field_validator("box_min", "box_max")(hand_vec)
 
 
 class HumanConfig(_Model):
-    """The human: a hand sphere and a forearm capsule, and how the hand moves."""
+    """The human: a hand sphere and a forearm capsule (``body = "whole_arm"`` adds the
+    upper arm, head and torso), how it moves, and which of its points are tracked."""
 
     radius_m: float = Field(0.04, gt=0.0, le=0.3)
     position: Vec3 | None = Field(None, description="a single placement, scenario 'custom'")
     placements: tuple[Placement, ...] = ()
-    motion: str = Field("static", pattern="^(static|reaches|random|replay|task)$")
+    motion: str = Field("static", pattern="^(static|reaches|random|replay|task|mocap)$")
+    body: str = Field("hand_forearm", pattern="^(" + "|".join(BODY_POINTS) + ")$")
+    tracked_points: tuple[str, ...] = Field(
+        ("hand",), description="points with a tracker each; the paper tracks the hand only"
+    )
+    whole_arm: WholeArmConfig = WholeArmConfig()
+    mocap: MocapConfig = MocapConfig()
     rest: Vec3 = Field((0.0, 1.25, 0.6), description="hand position between reaches, m")
     reaches: tuple[Reach, ...] = ()
     random: RandomReaches = RandomReaches()
@@ -220,10 +224,17 @@ class HumanConfig(_Model):
     @field_validator("position", "rest")
     @classmethod
     def _in_workspace(cls, v: Vec3 | None) -> Vec3 | None:
-        return None if v is None else _hand_vec(v)
+        return None if v is None else hand_vec(v)
 
     @model_validator(mode="after")
     def _some(self) -> HumanConfig:
+        if self.position is not None and self.motion != "static":
+            # the summary would report a hand never simulated
+            raise ValueError(
+                f"human.position is ignored by human.motion = '{self.motion}' (only "
+                "'static' places the hand there); drop human.position or set "
+                "human.motion = 'static'"
+            )
         if self.motion == "static" and self.position is None and not self.placements:
             raise ValueError("give human.position or at least one [[human.placements]]")
         if self.motion == "reaches" and not self.reaches:
@@ -233,7 +244,24 @@ class HumanConfig(_Model):
         names = [p.name for p in self.placements]
         if len(set(names)) != len(names):
             raise ValueError("human.placements names must be unique")
+        self._check_tracked()
         return self
+
+    def _check_tracked(self) -> None:
+        valid = trackable_points(self.body, self.forearm)
+        for p in self.tracked_points:
+            if p not in valid:
+                raise ValueError(
+                    f"human.tracked_points: {p!r} has no body on human.body = {self.body!r}"
+                    f"{'' if self.forearm else ' without the forearm'} "
+                    f"(valid: {', '.join(valid)})"
+                )
+        if len(set(self.tracked_points)) != len(self.tracked_points):
+            raise ValueError("human.tracked_points: a point is listed twice")
+        if "hand" not in self.tracked_points:
+            raise ValueError(
+                "human.tracked_points must include 'hand' (the controllers' TCP law reads it)"
+            )
 
     def scenarios(self) -> tuple[Placement, ...]:
         if self.position is not None:
@@ -263,7 +291,7 @@ class SceneObject(_Model):
     position: Vec3
     colour: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
 
-    _v = field_validator("position")(_finite_vec)
+    _v = field_validator("position")(finite_vec)
 
 
 class SceneConfig(_Model):

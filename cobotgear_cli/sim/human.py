@@ -7,11 +7,13 @@ Motion sources (``human.motion`` in the config):
   targets and back, each with a dwell time;
 - ``random``: reaches to random targets at random times, reproducible from the seed;
 - ``replay``: a recorded trajectory from CSV (``t,x,y,z`` and optional
-  ``elbow_x,elbow_y,elbow_z``, base frame, m and s), linearly interpolated
-  (``sim/replay.py``).
+  ``elbow_x,elbow_y,elbow_z``, base frame, m and s), linearly interpolated (the reader:
+  ``sim/replay.py``).
 
 The elbow (for the forearm capsule) is the hand plus a fixed offset in the base frame,
-unless the replay file gives it.
+unless the replay file gives it. ``pose_at`` gives every point of the whole-arm human
+(``sim/pose.py``): shoulder, head and torso follow the elbow by fixed offsets here; the
+recorded clips of ``sim/mocap.py`` have their own.
 """
 
 from __future__ import annotations
@@ -24,9 +26,7 @@ from typing import Protocol
 
 import numpy as np
 
-from cobotgear_cli.sim.replay import REPLAY_ELBOW, REPLAY_REQUIRED, ReplayMotion, load_replay
-
-__all__ = ["REPLAY_ELBOW", "REPLAY_REQUIRED", "ReplayMotion", "load_replay"]
+from cobotgear_cli.sim.pose import DEFAULT_OFFSETS, BodyOffsets, HumanPose
 
 Vec3 = tuple[float, float, float]
 
@@ -37,6 +37,8 @@ class HandMotion(Protocol):
     def position_at(self, t_s: float) -> np.ndarray: ...
 
     def elbow_at(self, t_s: float) -> np.ndarray: ...
+
+    def pose_at(self, t_s: float) -> HumanPose: ...
 
     @property
     def is_static(self) -> bool: ...
@@ -63,11 +65,25 @@ class Segment:
     p1: np.ndarray
 
 
-class _WithElbow:
+class _Posed:
+    """``pose_at`` from ``position_at`` and ``elbow_at`` with the body's fixed offsets."""
+
+    body_offsets: BodyOffsets = DEFAULT_OFFSETS
+
+    def pose_at(self, t_s: float) -> HumanPose:
+        hand = self.position_at(t_s)  # type: ignore[attr-defined]
+        return self.body_offsets.pose(hand, self.elbow_at(t_s))  # type: ignore[attr-defined]
+
+
+class _WithElbow(_Posed):
     elbow_offset: np.ndarray
 
     def elbow_at(self, t_s: float) -> np.ndarray:
         return self.position_at(t_s) + self.elbow_offset  # type: ignore[attr-defined]
+
+    def pose_at(self, t_s: float) -> HumanPose:
+        hand = self.position_at(t_s)  # type: ignore[attr-defined]
+        return self.body_offsets.pose(hand, hand + self.elbow_offset)
 
 
 class StaticHand(_WithElbow):
@@ -75,9 +91,15 @@ class StaticHand(_WithElbow):
 
     is_static = True
 
-    def __init__(self, position_in_base: Vec3, elbow_offset: Vec3 = (0.0, 0.25, -0.1)):
+    def __init__(
+        self,
+        position_in_base: Vec3,
+        elbow_offset: Vec3 = (0.0, 0.25, -0.1),
+        body_offsets: BodyOffsets = DEFAULT_OFFSETS,
+    ):
         self._p = np.array(position_in_base, dtype=float)
         self.elbow_offset = np.array(elbow_offset, dtype=float)
+        self.body_offsets = body_offsets
 
     def position_at(self, t_s: float) -> np.ndarray:
         return self._p.copy()
@@ -88,11 +110,18 @@ class SegmentMotion(_WithElbow):
 
     is_static = False
 
-    def __init__(self, rest: Vec3, segments: list[Segment], elbow_offset: Vec3):
+    def __init__(
+        self,
+        rest: Vec3,
+        segments: list[Segment],
+        elbow_offset: Vec3,
+        body_offsets: BodyOffsets = DEFAULT_OFFSETS,
+    ):
         self.rest = np.array(rest, dtype=float)
         self.segments = sorted(segments, key=lambda s: s.t0_s)
         self._starts = [s.t0_s for s in self.segments]
         self.elbow_offset = np.array(elbow_offset, dtype=float)
+        self.body_offsets = body_offsets
 
     def position_at(self, t_s: float) -> np.ndarray:
         i = bisect.bisect_right(self._starts, t_s) - 1
@@ -156,3 +185,35 @@ def random_reaches(
         out.append((t, target, dur, dwell))  # type: ignore[arg-type]
         t += 2.0 * dur + dwell + float(rng.exponential(mean_interval_s))
     return out
+
+
+class ReplayMotion(_Posed):
+    """A recorded trajectory, linearly interpolated (held before the first and after the
+    last sample)."""
+
+    is_static = False
+
+    def __init__(
+        self,
+        t_s: np.ndarray,
+        hand: np.ndarray,
+        elbow: np.ndarray,
+        body_offsets: BodyOffsets = DEFAULT_OFFSETS,
+    ):
+        # contiguous arrays: np.interp copies a strided one on every call (O(samples) per
+        # lookup: 10 000 lookups in a 1.4-million-sample file took 467 s, now milliseconds)
+        self.t = np.ascontiguousarray(t_s)
+        self.hand = hand
+        self.elbow = elbow
+        self.body_offsets = body_offsets
+        self._hand = [np.ascontiguousarray(hand[:, k]) for k in range(3)]
+        self._elbow = [np.ascontiguousarray(elbow[:, k]) for k in range(3)]
+
+    def _interp(self, cols: list[np.ndarray], t_s: float) -> np.ndarray:
+        return np.array([np.interp(t_s, self.t, c) for c in cols])
+
+    def position_at(self, t_s: float) -> np.ndarray:
+        return self._interp(self._hand, t_s)
+
+    def elbow_at(self, t_s: float) -> np.ndarray:
+        return self._interp(self._elbow, t_s)

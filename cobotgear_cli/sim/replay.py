@@ -1,4 +1,4 @@
-"""A recorded hand trajectory (``human.motion = "replay"``): the CSV reader and the motion.
+"""Reading a recorded hand trajectory (``human.motion = "replay"``) into a ReplayMotion.
 
 The file is read as a stream, one row at a time, after a size check against
 ``human.replay_max_mb`` (default 50 MB, about 1.2 million samples of ``t,x,y,z``); a read
@@ -18,8 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
-from cobotgear_cli.config.schema import WORKSPACE_RADIUS_M
+from cobotgear_cli.config.vectors import WORKSPACE_RADIUS_M
 from cobotgear_cli.errors import InputFileError
+from cobotgear_cli.sim.human import ReplayMotion
+from cobotgear_cli.sim.pose import DEFAULT_OFFSETS, BodyOffsets
 
 Vec3 = tuple[float, float, float]
 REPLAY_REQUIRED = ("t", "x", "y", "z")
@@ -29,31 +31,6 @@ REPLAY_MAX_MB = 50.0
 #: Seconds between two progress lines while a replay file is read.
 PROGRESS_S = 5.0
 _CHECK_EVERY = 20000  # rows between two looks at the clock
-
-
-class ReplayMotion:
-    """A recorded trajectory, linearly interpolated (held before the first and after the
-    last sample)."""
-
-    is_static = False
-
-    def __init__(self, t_s: np.ndarray, hand: np.ndarray, elbow: np.ndarray):
-        # contiguous arrays: np.interp copies a strided one on every call (O(samples) per
-        # lookup: 10 000 lookups in a 1.4-million-sample file took 467 s, now milliseconds)
-        self.t = np.ascontiguousarray(t_s)
-        self.hand = hand
-        self.elbow = elbow
-        self._hand = [np.ascontiguousarray(hand[:, k]) for k in range(3)]
-        self._elbow = [np.ascontiguousarray(elbow[:, k]) for k in range(3)]
-
-    def _interp(self, cols: list[np.ndarray], t_s: float) -> np.ndarray:
-        return np.array([np.interp(t_s, self.t, c) for c in cols])
-
-    def position_at(self, t_s: float) -> np.ndarray:
-        return self._interp(self._hand, t_s)
-
-    def elbow_at(self, t_s: float) -> np.ndarray:
-        return self._interp(self._elbow, t_s)
 
 
 def _stderr(line: str) -> None:
@@ -107,6 +84,7 @@ def _row(path: Path, line_no: int, row: list[str], idx: list[int], width: int) -
 def load_replay(
     path: Path,
     elbow_offset: Vec3 = (0.0, 0.25, -0.1),
+    body_offsets: BodyOffsets = DEFAULT_OFFSETS,
     max_mb: float = REPLAY_MAX_MB,
     progress: Callable[[str], None] | None = _stderr,
 ) -> ReplayMotion:
@@ -148,4 +126,4 @@ def load_replay(
     a = np.frombuffer(flat, dtype=float).reshape(-1, width)
     hand = a[:, 1:4]
     elbow = a[:, 4:7] if has_elbow else hand + np.array(elbow_offset)
-    return ReplayMotion(a[:, 0], hand, elbow)
+    return ReplayMotion(a[:, 0], hand, elbow, body_offsets)

@@ -3,7 +3,7 @@
 import pytest
 
 from cobotgear_cli.config import load_config
-from cobotgear_cli.config.schema import WORKSPACE_RADIUS_M
+from cobotgear_cli.config.vectors import WORKSPACE_RADIUS_M
 from cobotgear_cli.errors import ConfigError
 
 

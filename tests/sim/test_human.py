@@ -9,12 +9,12 @@ from cobotgear_cli.config import load_config
 from cobotgear_cli.errors import ConfigError, InputFileError
 from cobotgear_cli.sim.human import (
     SegmentMotion,
-    load_replay,
     min_jerk,
     min_jerk_peak_speed,
     random_reaches,
     reach_segments,
 )
+from cobotgear_cli.sim.replay import load_replay
 from cobotgear_cli.sim.setup import human_motion
 
 
