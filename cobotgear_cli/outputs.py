@@ -92,7 +92,17 @@ def git_commit(root: Path | None = None) -> str | None:
     if res.returncode != 0 or not commit:
         return None
     dirty = subprocess.run(
-        ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no", "--", *_SOURCE],
+        [
+            "git",
+            "--no-optional-locks",
+            "-C",
+            str(root),
+            "status",
+            "--porcelain",
+            "--untracked-files=no",
+            "--",
+            *_SOURCE,
+        ],
         capture_output=True,
         text=True,
         timeout=5,
