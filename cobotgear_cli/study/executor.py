@@ -46,8 +46,8 @@ def die_with_parent(parent_pid: int) -> None:
         libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
     except (OSError, AttributeError):
         return
-    if os.getppid() != parent_pid:
-        os._exit(1)
+    if os.getppid() != parent_pid:  # the parent died before prctl: follow it now
+        os.kill(os.getpid(), signal.SIGKILL)
 
 
 def run_ordered(

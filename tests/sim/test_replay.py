@@ -64,9 +64,20 @@ def test_the_shipped_example_is_a_valid_replay():
     assert m.position_at(5.5)[1] < 1.0  # the first reach is in the shared area
 
 
-def test_lookups_use_contiguous_arrays(tmp_path):
+def test_lookups_use_contiguous_arrays(tmp_path, monkeypatch):
     """np.interp copies a strided array on every call: a lookup would cost O(samples)."""
     m = load_replay(_write(tmp_path / "r.csv", 100))
-    for arr in (m.t, *m._hand, *m._elbow):
-        assert arr.flags["C_CONTIGUOUS"]
+    seen: list[bool] = []
+    real = np.interp
+
+    def spy(x, xp, fp, *args, **kwargs):
+        seen.append(xp.flags["C_CONTIGUOUS"] and fp.flags["C_CONTIGUOUS"])
+        return real(x, xp, fp, *args, **kwargs)
+
+    monkeypatch.setattr(np, "interp", spy)
     assert np.allclose(m.position_at(0.5), (0.0, 1.25, 0.6))
+    m.elbow_at(0.5)
+    assert len(seen) == 6 and all(seen)
+    strided = np.zeros((10, 3))[:, 1]  # the negative control: what the spy would catch
+    spy(0.5, np.arange(10.0), strided)
+    assert seen[-1] is False

@@ -64,12 +64,14 @@ def test_a_real_file_size_limit_leaves_the_old_runs(tmp_path):
     execute(_plan(out), workers=1)
     before = _state(out)
     cmd = (
-        f"ulimit -f 30; exec {sys.executable} -m cobotgear_cli sweep --param d_at --values 0.2 "
+        f"ulimit -f 12; exec {sys.executable} -m cobotgear_cli sweep --param d_at --values 0.2 "
         f"--set task.timeout_s=6 --controller none --workers 1 --out {out}"
     )
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     r = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True, env=env, timeout=120)
-    assert r.returncode != 0  # the ~40 kB trace cannot be written under a 30 kB limit
+    assert (
+        r.returncode != 0
+    )  # the ~20 kB trace (6-decimal CSV) cannot be written under a 12 kB limit
     assert _state(out) == before
     assert not list((out / "runs").glob(".*"))
 

@@ -5,6 +5,7 @@ import json
 import pandas as pd
 
 from cobotgear_cli.config import load_config
+from cobotgear_cli.precision import quantize
 from cobotgear_cli.study.runs import execute, finished_rows, plan
 
 FAST = ["task.timeout_s=6"]
@@ -26,8 +27,9 @@ def test_same_command_keeps_everything_another_controller_reruns(tmp_path):
     fresh = execute(_plan(tmp_path / "fresh", "none"), workers=1)
     s = pd.read_csv(out / "summary.csv")
     assert list(s["controller"]) == ["none", "none"]
-    assert list(s["min_d_ro_m"]) == [r["min_d_ro_m"] for r in fresh.rows]
-    assert list(s["min_d_ro_m"]) != [r["min_d_ro_m"] for r in first.rows]
+    # summary.csv has the tool's 6 decimals (precision.py); the rows are exact
+    assert list(s["min_d_ro_m"]) == [quantize(r["min_d_ro_m"]) for r in fresh.rows]
+    assert list(s["min_d_ro_m"]) != [quantize(r["min_d_ro_m"]) for r in first.rows]
 
 
 def test_tampered_files_are_rerun_and_an_edited_summary_row_is_not_kept(tmp_path):
