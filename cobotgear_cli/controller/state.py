@@ -27,11 +27,52 @@ class HandEstimate:
 
 @dataclass(frozen=True, slots=True)
 class TrackedPoint:
-    """One tracked point of the human (``human.tracked_points``: "hand", "elbow",
-    "shoulder", "head") and what its own tracker reported."""
+    """One tracked human point (``hand``, ``elbow``, ``shoulder``, ``head``, ...) as its
+    tracker reports it: position (m, base frame), stamp (s), validity, and the radius of
+    the body around it (m) that separations are measured to."""
 
     name: str
-    estimate: HandEstimate
+    position_in_base: np.ndarray
+    stamp_s: float
+    valid: bool = True
+    radius_m: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class TrackedSegment:
+    """A human limb between two tracked points (e.g. ``forearm`` = elbow to hand): the
+    controller takes the nearest point on the segment. ``radius_m`` is the limb's."""
+
+    name: str
+    start: str
+    end: str
+    radius_m: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class PointJacobian:
+    """A control point on the robot, or a link capsule from it to ``end_position_in_base``:
+    positions (m, base frame), 3x6 linear Jacobians (m/rad, base frame, at the point) and
+    the link's radius (m). Both ends of a capsule lie on one rigid body, so the Jacobian of
+    a point between them is the linear interpolation of the two (``at``)."""
+
+    name: str
+    position_in_base: np.ndarray
+    jacobian_in_base: np.ndarray
+    radius_m: float = 0.0
+    end_position_in_base: np.ndarray | None = None
+    end_jacobian_in_base: np.ndarray | None = None
+
+    def nearest(self, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(position, 3x6 Jacobian) of the point of the capsule axis nearest ``target``."""
+        if self.end_position_in_base is None or self.end_jacobian_in_base is None:
+            return self.position_in_base, self.jacobian_in_base
+        ab = self.end_position_in_base - self.position_in_base
+        denom = float(ab @ ab)
+        s = 0.0 if denom <= 1e-18 else float((target - self.position_in_base) @ ab) / denom
+        s = min(1.0, max(0.0, s)) if s == s else 0.0
+        pos = self.position_in_base + s * ab
+        return pos, (1.0 - s) * self.jacobian_in_base + s * self.end_jacobian_in_base
 
 
 class TcpKinematics(Protocol):
@@ -53,7 +94,8 @@ class RobotState:
     ``manipulability`` is |det J| (the robot model knows a closed form);
     ``wrist_in_base`` is the wrist 3 joint's origin: the wrist 3 link and the tool (the rigid
     end that translates with the TCP while the tool orientation is held) lie on the segment
-    from it to the TCP.
+    from it to the TCP. ``point_jacobians`` are the control points of the links, computed
+    only for a controller whose ``needs_point_jacobians`` is True (else None).
     """
 
     q: np.ndarray
@@ -64,9 +106,16 @@ class RobotState:
     tcp_velocity_in_base: np.ndarray
     manipulability: float
     wrist_in_base: np.ndarray | None = None
+    point_jacobians: tuple[PointJacobian, ...] | None = None
 
     @classmethod
-    def from_kinematics(cls, q: np.ndarray, dq: np.ndarray, kin: TcpKinematics) -> RobotState:
+    def from_kinematics(
+        cls,
+        q: np.ndarray,
+        dq: np.ndarray,
+        kin: TcpKinematics,
+        point_jacobians: tuple[PointJacobian, ...] | None = None,
+    ) -> RobotState:
         """The state at joint positions ``q`` (rad) and speeds ``dq`` (rad/s), with the TCP
         velocity v = J[:3] dq (m/s) from the kinematics of ``q``."""
         return cls(
@@ -78,6 +127,7 @@ class RobotState:
             kin.jacobian_in_base[:3] @ dq,
             kin.manipulability,
             kin.wrist_in_base,
+            point_jacobians,
         )
 
     @classmethod
@@ -91,9 +141,10 @@ class RobotState:
 class ControlState:
     """Everything a controller tick may read: time, robot, hand estimate and goal.
 
-    ``tracked`` holds every tracked point's estimate in ``human.tracked_points`` order (the
-    hand's is ``hand`` itself); empty where no run loop fills it (the calibration
-    surrogate, tests). The paper's controllers read ``hand`` only."""
+    ``human_points`` are the tracked human points in ``human.tracked_points`` order (the
+    hand among them when tracked), as their own trackers report them; empty means the hand
+    estimate is the only one (the calibration surrogate, tests). ``human_segments`` join
+    two of them by name. The paper's controllers read ``hand`` only."""
 
     t_s: float
     robot: RobotState
@@ -101,13 +152,14 @@ class ControlState:
     goal_in_base: np.ndarray
     goal_rot_in_base: np.ndarray
     goal_velocity_in_base: np.ndarray
-    tracked: tuple[TrackedPoint, ...] = ()
+    human_points: tuple[TrackedPoint, ...] = ()
+    human_segments: tuple[TrackedSegment, ...] = ()
 
-    def tracked_point(self, name: str) -> HandEstimate | None:
-        """The estimate of tracked point ``name``, or None when it is not tracked."""
-        for p in self.tracked:
+    def tracked_point(self, name: str) -> TrackedPoint | None:
+        """Tracked point ``name``, or None when it is not tracked."""
+        for p in self.human_points:
             if p.name == name:
-                return p.estimate
+                return p
         return None
 
 

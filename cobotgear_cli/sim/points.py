@@ -14,9 +14,11 @@ from collections.abc import Callable
 
 import numpy as np
 
+from cobotgear_cli.config import ExperimentConfig, HumanConfig
 from cobotgear_cli.controller.state import HandEstimate, TrackedPoint
 from cobotgear_cli.sim.human import HandMotion
 from cobotgear_cli.sim.pose import HumanPose
+from cobotgear_cli.sim.setup import run_tracker
 from cobotgear_cli.sim.tracker import Tracker
 
 _SEED_STRIDE = 2**33
@@ -44,6 +46,18 @@ def point_columns(name: str) -> list[str]:
     return [f"{name}_{a}" for a in "xyz"] + [f"{name}_meas_{a}" for a in "xyz"]
 
 
+def point_radii(h: HumanConfig) -> dict[str, float]:
+    """The radius (m) of the body around each trackable point: the hand sphere, the
+    forearm at the elbow, the upper arm at the shoulder, the head."""
+    w = h.whole_arm
+    return {
+        "hand": h.radius_m,
+        "elbow": h.forearm_radius_m,
+        "shoulder": w.upper_arm_radius_m,
+        "head": w.head_radius_m,
+    }
+
+
 class TrackedPoints:
     """The trackers of ``names`` (in order; "hand" is measured by the run's tracker)."""
 
@@ -53,8 +67,10 @@ class TrackedPoints:
         motion: HandMotion,
         make_tracker: Callable[[], Tracker],
         seed: int,
+        radii_m: dict[str, float] | None = None,
     ):
         self.names = names
+        self.radii_m = radii_m or {}
         self.motion = motion
         self.others = tuple(n for n in names if n != "hand")
         self.views = {n: PointView(motion, n) for n in self.others}
@@ -74,12 +90,11 @@ class TrackedPoints:
         """Every tracked point's estimate at control tick ``t_s`` (the hand's is given)."""
         out = []
         for n in self.names:
-            if n == "hand":
-                out.append(TrackedPoint("hand", hand))
-                continue
-            est = self.trackers[n].measure(t_s, self.views[n])
-            self.last[n] = est.position_in_base
-            out.append(TrackedPoint(n, est))
+            est = hand if n == "hand" else self.trackers[n].measure(t_s, self.views[n])
+            if n != "hand":
+                self.last[n] = est.position_in_base
+            radius = self.radii_m.get(n, 0.0)
+            out.append(TrackedPoint(n, est.position_in_base, est.stamp_s, est.valid, radius))
         return tuple(out)
 
     def trace_values(self, t_s: float) -> list[float]:
@@ -92,3 +107,11 @@ class TrackedPoints:
             vals.extend(float(v) for v in pose.point(n))
             vals.extend(float(v) for v in self.last[n])
         return vals
+
+
+def tracked_points_for(cfg: ExperimentConfig, motion: HandMotion, seed: int) -> TrackedPoints:
+    """The trackers of ``cfg.human.tracked_points`` for one run (the run's tracker model,
+    wrapped in its fault injector, one instance per point)."""
+    return TrackedPoints(
+        cfg.human.tracked_points, motion, lambda: run_tracker(cfg), seed, point_radii(cfg.human)
+    )

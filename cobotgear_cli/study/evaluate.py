@@ -10,9 +10,11 @@ finished rows.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import ExitStack
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 
@@ -91,14 +93,15 @@ def run_episode(ep: Episode) -> dict[str, object]:
     return row
 
 
-def baseline_time(task: str) -> float:
-    """Task time of ``none`` without the human (the overhead reference)."""
-    cfg = load_config(task, values={"controller.kind": "none"})
+def baseline_time(task: str, cell: tuple[tuple[str, Any], ...] = ()) -> float:
+    """Task time of ``none`` without the human (the overhead reference), with a grid
+    cell's overrides when there is one."""
+    cfg = load_config(task, values={**dict(cell), "controller.kind": "none"})
     spec = RunSpec("baseline", task, cfg.human.scenarios()[0], cfg, 0)
     return simulate_baseline(spec).summary.task_time_s
 
 
-def _check(task: str, episodes: int, controllers: tuple[str, ...]) -> None:
+def check_request(task: str, episodes: int, controllers: tuple[str, ...]) -> None:
     if task not in TASKS:
         raise ConfigError(f"evaluation task {task!r}: choose {' or '.join(TASKS)}")
     bad = [c for c in controllers if c not in CONTROLLER_NAMES]
@@ -108,6 +111,32 @@ def _check(task: str, episodes: int, controllers: tuple[str, ...]) -> None:
         )
     if episodes < 1:
         raise ConfigError("evaluation episodes: must be at least 1")
+
+
+#: One evaluation of a batch: its output directory and its grid cell's overrides.
+CellTarget = tuple[Path, tuple[tuple[str, Any], ...]]
+
+
+class _CellRows:
+    """The rows of one evaluation as they arrive, kept in (episode, controller) order and
+    rewritten to its evaluation.csv after each one."""
+
+    def __init__(self, out: Path, jobs: list[Episode], resume: bool) -> None:
+        self.path = out / "evaluation.csv"
+        wanted = {(j.episode, j.controller): episode_hash(j) for j in jobs} if resume else {}
+        self.done = finished_episode_rows(self.path, wanted) if resume else {}
+        self.kept = len(self.done)
+        self.order = {(j.episode, j.controller): k for k, j in enumerate(jobs)}
+        self.todo = [j for j in jobs if (j.episode, j.controller) not in self.done]
+        self.base = float("nan")
+
+    def add(self, job: Episode, row: dict) -> None:
+        self.done[(job.episode, job.controller)] = row
+        write_rows(self.path, self.frame())
+
+    def frame(self) -> pd.DataFrame:
+        keys = sorted((k for k in self.done if k in self.order), key=self.order.__getitem__)
+        return pd.DataFrame([self.done[k] for k in keys], columns=EVAL_COLUMNS)
 
 
 def evaluate(
@@ -121,93 +150,136 @@ def evaluate(
     resume: bool = False,
     progress: Callable[[int], None] | None = None,
     report: bool = True,
+    cell: tuple[tuple[str, Any], ...] = (),
 ) -> pd.DataFrame:
     """Run the paired episodes and write evaluation.csv, comparison.csv/.md and (with
     ``report``) the figures under ``out``; returns the evaluation table, whose
-    ``attrs["kept"]`` counts the rows ``resume`` kept (same ``config_hash``, file
-    matching ``evaluation.manifest.json``). Holds ``out``'s lock throughout."""
-    _check(task, episodes, controllers)
+    ``attrs["kept"]`` counts the rows ``resume`` kept (same ``config_hash``, file matching
+    ``evaluation.manifest.json``). ``cell`` (dotted key -> value pairs, one cell of
+    ``--grid``) overrides every episode's config. Holds ``out``'s lock throughout."""
+    batch = [(out, cell)]
+    return evaluate_cells(
+        task, episodes, controllers, batch, seed, workers, scheduler, resume, progress, report
+    )[0]
+
+
+def evaluate_cells(
+    task: str,
+    episodes: int,
+    controllers: tuple[str, ...],
+    cells: Sequence[CellTarget],
+    seed: int = 0,
+    workers: int = 1,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: Callable[[int], None] | None = None,
+    report: bool = True,
+) -> list[pd.DataFrame]:
+    """:func:`evaluate` for several cells (``--grid``) in one batch of jobs, so that the
+    workers stay busy across cells; one evaluation table per cell, in order. Every cell's
+    folder is locked for the whole batch."""
+    check_request(task, episodes, controllers)
     if scheduler:
         check_scheduler(scheduler)
-    jobs = episode_jobs(task, episodes, controllers, seed)
-    for job in jobs[: len(controllers)]:  # validate the episode configs before writing
-        cfg = _episode_config(job)
-        human_motion(cfg, cfg.human.scenarios()[0], job.seed)
-    with output_lock(out):
-        check_owner(out, None)
-        info = {"task": task, "episodes": episodes, "controllers": list(controllers), "seed": seed}
-        return _run_jobs(jobs, out, info, workers, scheduler, resume, progress, report)
+    for _out, cell in cells:  # validate the episode configs before locking or writing
+        for job in episode_jobs(task, episodes, controllers, seed, cell)[: len(controllers)]:
+            cfg = _episode_config(job)
+            human_motion(cfg, cfg.human.scenarios()[0], job.seed)
+    with ExitStack() as stack:
+        for out, _cell in cells:
+            stack.enter_context(output_lock(out))
+            check_owner(out, None)
+        return _evaluate_locked(
+            task, episodes, controllers, cells, seed, workers, scheduler, resume, progress, report
+        )
 
 
-def _run_jobs(
-    jobs: list[Episode],
-    out: Path,
-    info: dict[str, object],
+def _evaluate_locked(
+    task: str,
+    episodes: int,
+    controllers: tuple[str, ...],
+    cells: Sequence[CellTarget],
+    seed: int,
     workers: int,
     scheduler: str | None,
     resume: bool,
     progress: Callable[[int], None] | None,
     report: bool,
-) -> pd.DataFrame:
-    """Simulate the jobs not kept by ``resume`` and write the tables (under the lock)."""
-    path = out / "evaluation.csv"
-    wanted = {(j.episode, j.controller): episode_hash(j) for j in jobs} if resume else {}
-    done = finished_episode_rows(path, wanted) if resume else {}
-    kept = len(done)
-    todo = [j for j in jobs if (j.episode, j.controller) not in done]
-    order = {(j.episode, j.controller): k for k, j in enumerate(jobs)}
-
-    def ordered() -> list[dict]:
-        return [done[k] for k in sorted(done, key=order.__getitem__) if k in order]
-
-    # the baseline is one more job, first, so that it overlaps the episodes
-    items: list[Episode | str] = [jobs[0].task, *todo]
-    base = float("nan")
+) -> list[pd.DataFrame]:
+    runs: list[_CellRows] = []
+    items: list[Episode | tuple[str, tuple]] = []
+    owner: list[int] = []
+    for k, (out, cell) in enumerate(cells):
+        jobs = episode_jobs(task, episodes, controllers, seed, cell)
+        runs.append(_CellRows(out, jobs, resume))
+        # the baseline is one more job, first, so that it overlaps the episodes
+        items += [(task, cell), *runs[-1].todo]
+        owner += [k] * (1 + len(runs[-1].todo))
     try:
-        for item, row in run_ordered(_job, items, workers, scheduler):
-            if isinstance(item, str):
-                base = row  # type: ignore[assignment]
+        for i, (item, row) in enumerate(run_ordered(_job, items, workers, scheduler)):
+            run = runs[owner[i]]
+            if isinstance(item, tuple):
+                run.base = row  # type: ignore[assignment]
                 continue
-            done[(item.episode, item.controller)] = row  # type: ignore[assignment]
-            _write_rows(path, pd.DataFrame(ordered(), columns=EVAL_COLUMNS))
+            run.add(item, row)  # type: ignore[arg-type]
             if progress:
                 progress(1)
     except (KeyboardInterrupt, BrokenProcessPool):
+        where = runs[0].path if len(runs) == 1 else runs[0].path.parent.parent
         raise Interrupted(
-            f"interrupted: the finished rows are in {path}",
-            len(done),
-            len(jobs),
+            f"interrupted: the finished rows are in {where}",
+            sum(len(r.done) for r in runs),
+            sum(len(r.order) for r in runs),
         ) from None
-    df = pd.DataFrame(ordered(), columns=EVAL_COLUMNS)
-    df["overhead_s"] = df["task_time_s"].astype(float) - base
-    _write_tables(out, df, info, base, report)
-    df.attrs["kept"] = kept
-    return df
+    frames = []
+    for run, (out, cell) in zip(runs, cells, strict=True):
+        df = run.frame()
+        df["overhead_s"] = df["task_time_s"].astype(float) - run.base
+        meta = {"cell": dict(cell)} if cell else {}
+        _write_tables(out, df, task, episodes, controllers, seed, run.base, report, meta)
+        df.attrs["kept"] = run.kept
+        frames.append(df)
+    return frames
 
 
-def _write_rows(path: Path, df: pd.DataFrame) -> None:
+def _job(item: Episode | tuple[str, tuple]) -> dict[str, object] | float:
+    """An episode's row, or (for a (task, cell) pair) the task's baseline time."""
+    return baseline_time(*item) if isinstance(item, tuple) else run_episode(item)
+
+
+def write_rows(path: Path, df: pd.DataFrame) -> None:
     """``evaluation.csv`` and then its manifest (what ``--resume`` verifies)."""
     atomic_write_csv(path, df)
     write_manifest(path.parent / EVAL_MANIFEST, [path])
 
 
-def _job(item: Episode | str) -> dict[str, object] | float:
-    """An episode's row, or (for the task name) the task's baseline time."""
-    return baseline_time(item) if isinstance(item, str) else run_episode(item)
-
-
 def _write_tables(
-    out: Path, df: pd.DataFrame, info: dict[str, object], base: float, report: bool
+    out: Path,
+    df: pd.DataFrame,
+    task: str,
+    episodes: int,
+    controllers: tuple[str, ...],
+    seed: int,
+    base: float,
+    report: bool,
+    meta: dict[str, Any],
 ) -> None:
     from cobotgear_cli.report.evaluation import comparison_markdown, draw_evaluation
 
-    _write_rows(out / "evaluation.csv", df)
+    write_rows(out / "evaluation.csv", df)
     cmp = comparison(df)
     atomic_write_csv(out / "comparison.csv", cmp)
     atomic_write_text(out / "comparison.md", comparison_markdown(cmp))
     write_json(
         out / "evaluation.json",
-        {**info, "baseline_task_time_s": base},
+        {
+            "task": task,
+            "episodes": episodes,
+            "controllers": list(controllers),
+            "seed": seed,
+            "baseline_task_time_s": base,
+            **meta,
+        },
     )
     if report:  # figures it no longer draws (another version's) go to DIR/stale/
         drawn = draw_evaluation(df, cmp, out)

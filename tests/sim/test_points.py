@@ -57,9 +57,9 @@ def test_each_point_has_its_own_tracker_and_noise():
     hand_est = HandEstimate(np.zeros(3), 0.0)
     out = points.measure(1.0, hand_est)
     assert [p.name for p in out] == ["hand", "elbow", "shoulder", "head"]
-    assert out[0].estimate is hand_est  # the run's own hand estimate, passed through
+    assert out[0].position_in_base is hand_est.position_in_base  # the run's own, passed on
     pose = motion.pose_at(1.0)
-    errs = [p.estimate.position_in_base - pose.point(p.name) for p in out[1:]]
+    errs = [p.position_in_base - pose.point(p.name) for p in out[1:]]
     for e in errs:
         assert 0.0 < np.linalg.norm(e) < 0.02  # jitter of mm, not the truth, not far off
     assert not np.allclose(errs[0], errs[1])  # independent noise per point
@@ -72,8 +72,9 @@ def test_controller_state_carries_the_tracked_points(monkeypatch):
     real = CobotGearController.step
 
     def spy(self, state):
-        seen.append(tuple(p.name for p in state.tracked))
-        assert state.tracked[0].estimate is state.hand
+        seen.append(tuple(p.name for p in state.human_points))
+        hand = state.tracked_point("hand")
+        assert hand is not None and hand.position_in_base is state.hand.position_in_base
         return real(self, state)
 
     monkeypatch.setattr(CobotGearController, "step", spy)
