@@ -6,9 +6,7 @@ from cobotgear_cli.report.readme import ReportParts, results_readme
 
 
 def _parts(**kw):
-    return ReportParts(
-        out=Path("results"), wall_s=1.0, commit="abc", gains="g", claims_md="c", **kw
-    )
+    return ReportParts(out=Path("results"), gains="g", claims_md="c", **kw)
 
 
 def test_grid_section_with_figure_and_table():
