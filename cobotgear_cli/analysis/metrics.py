@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 
 from cobotgear_cli.analysis.arrival import arrival_time
+from cobotgear_cli.analysis.pfl import summarize_contacts
 from cobotgear_cli.controller import Mode
 
 if TYPE_CHECKING:
@@ -68,6 +69,11 @@ class RunSummary:
     controller: str = ""
     human_motion: str = "static"
     config_hash: str = ""
+    robot_moving_contacts: int = 0
+    max_contact_speed_mps: float = 0.0
+    max_contact_energy_j: float = 0.0
+    pfl_exceeded: bool = False
+    ssm_violation_s: float = 0.0
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -111,6 +117,7 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
     # the hand columns say where a static hand was; a moving hand has no one position
     static = cfg.human.motion == "static"
     hand = spec.scenario.position if static else (float("nan"),) * 3
+    pfl = summarize_contacts(outcome.contact_events)
     return RunSummary(
         run_id=spec.run_id,
         experiment=spec.experiment,
@@ -161,6 +168,11 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         controller=c.kind,
         human_motion=cfg.human.motion,
         config_hash=spec.config_hash,
+        robot_moving_contacts=pfl.robot_moving_contacts,
+        max_contact_speed_mps=round(pfl.max_contact_speed_mps, 9),
+        max_contact_energy_j=round(pfl.max_contact_energy_j, 9),
+        pfl_exceeded=pfl.pfl_exceeded,
+        ssm_violation_s=outcome.ssm_violation_s,
     )
 
 

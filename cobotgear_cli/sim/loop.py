@@ -17,6 +17,7 @@ import numpy as np
 
 from cobotgear_cli.controller import Mode
 from cobotgear_cli.controller.registry import make_controller
+from cobotgear_cli.sim.contacts import ContactMonitor
 from cobotgear_cli.sim.control_state import control_state, wants_point_jacobians
 from cobotgear_cli.sim.free_drive import Admittance
 from cobotgear_cli.sim.human import SegmentMotion, StaticHand
@@ -77,13 +78,11 @@ class _Episode:
         self.controller = make_controller(cfg.controller, self.model.limits)
         self.controller.reset()
         self.point_jacobians = wants_point_jacobians(self.controller)
-        self.admittance = Admittance(
-            cfg.sim.free_drive_mass_kg,
-            cfg.sim.free_drive_damping_nspm,
-            self.model.limits.speed_radps,
-        )
+        sim, limits = self.sim, self.model.limits.speed_radps
+        self.admittance = Admittance(sim.free_drive_mass_kg, sim.free_drive_damping_nspm, limits)
         self.push_impulse_ns = 0.0
         self._reset_world(q0)
+        self.contacts = ContactMonitor(self.world, self.model, cfg)
         self._init_task(opts.human_present)
         self.trace = TraceRecorder(self.points.columns)
         self.tick_modes: list[str] = []
@@ -172,7 +171,7 @@ class _Episode:
                 self._free_drive_step(t, dt)
             self.world.step()
             if self.check_contacts:
-                self._count_contact()
+                self._count_contact(t + dt, step)
             if need_trace:
                 self._count_scene_contact()
             step += 1
@@ -258,12 +257,14 @@ class _Episode:
         clearance = self.world.clearance_m()
         self.check_contacts = clearance < self.margin
         contact = self.check_contacts and self.world.hand_in_contact()
+        v_tcp = self.kin.jacobian_in_base[:3] @ self.dq
+        self.contacts.ssm_sample(t, self.kin.tcp_in_base, v_tcp, self.world.free_drive, clearance)
         self.trace.record(
             t,
             self.mode.value,
             self.q,
             self.dq,
-            self.kin.jacobian_in_base[:3] @ self.dq,
+            v_tcp,
             self.kin.tcp_in_base,
             self.goal,
             self.true_hand,
@@ -282,8 +283,8 @@ class _Episode:
         dq = self.admittance.step(force, self.kin.jacobian_in_base, self.q, dt)
         self.world.free_drive_velocity(dq)
 
-    def _count_contact(self) -> None:
-        touching = self.world.hand_in_contact()
+    def _count_contact(self, t: float, step: int) -> None:
+        touching = self.contacts.step(t, step, self.world.free_drive)
         if touching:
             self.contact_steps += 1
             if not self.in_contact:
@@ -312,11 +313,7 @@ class _Episode:
             self.renderer.close()
         placed: tuple[int | None, int | None] = (None, None)
         if self.scene is not None:
-            objs = self.cfg.scene.objects
-            placed = (
-                sum(self.scene.in_box(o.name, "robot") for o in objs if o.owner == "robot"),
-                sum(self.scene.in_box(o.name, "human") for o in objs if o.owner == "human"),
-            )
+            placed = self.scene.placed()
             self.scene.remove()
         q, _ = self.world.joint_state()
         final_err = float(np.linalg.norm(self.model.kinematics(q).tcp_in_base - self.goals[-1]))
@@ -345,4 +342,6 @@ class _Episode:
             media=Media(tuple(self.frames), self.snap),
             tcp_offset=tuple(self.cfg.robot.tool_offset),
             faults_injected=getattr(self.tracker, "injected_ticks", 0),
+            contact_events=self.contacts.finish(),
+            ssm_violation_s=round(self.contacts.ssm_violation_s, 9),
         )

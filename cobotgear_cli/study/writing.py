@@ -1,6 +1,7 @@
 """The output contract of a run or sweep directory, written atomically:
 
 - ``DIR/runs/<run_id>/trace.csv`` (and ``baseline_trace.csv`` for the tasks),
+  ``contacts.csv`` (one row per robot-human contact event, ``analysis/pfl.py``),
   ``animation.gif`` with ``--render``, ``meta.json`` (effective config, seed, versions,
   commit, ``config_hash``, the summary row) and ``manifest.json`` (sizes and SHA-256 of
   the others) written last, all in a temporary folder renamed into place when complete
@@ -15,6 +16,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from cobotgear_cli.analysis.pfl import CONTACT_COLUMNS
 from cobotgear_cli.outputs import atomic_write_csv, git_commit, package_versions, write_json
 from cobotgear_cli.study.atomic import staged_dir
 from cobotgear_cli.study.identity import code_sha256, input_files
@@ -51,6 +53,8 @@ def write_run(out: Path, spec: RunSpec, res: RunResult, sweep: str) -> None:
 def _write_files(out: Path, run_dir: Path, spec: RunSpec, res: RunResult, sweep: str) -> None:
     outcome = res.outcome
     atomic_write_csv(run_dir / "trace.csv", outcome.trace)
+    events = [e.as_row() for e in outcome.contact_events]
+    atomic_write_csv(run_dir / "contacts.csv", pd.DataFrame(events, columns=CONTACT_COLUMNS))
     if res.baseline is not None:
         atomic_write_csv(run_dir / "baseline_trace.csv", res.baseline.trace)
     media = outcome.media
