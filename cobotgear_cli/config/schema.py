@@ -5,7 +5,6 @@ UR's base frame (m). Loading and overrides: ``config/loading.py``.
 
 from __future__ import annotations
 
-import math
 from typing import Literal
 
 import tomli_w
@@ -19,20 +18,13 @@ from cobotgear_cli.config.human_body import (
     trackable_points,
 )
 from cobotgear_cli.config.tracker import TrackerConfig
+from cobotgear_cli.config.vectors import Vec3, finite_vec, hand_vec
 from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.controller.registry import check_name
-
-Vec3 = tuple[float, float, float]
 
 
 class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-def _finite_vec(v: Vec3) -> Vec3:
-    if not all(math.isfinite(x) for x in v):
-        raise ValueError("must be three finite numbers")
-    return v
 
 
 class ExperimentMeta(_Model):
@@ -69,13 +61,13 @@ class TaskConfig(_Model):
     )
     stall_progress_m: float = Field(0.01, gt=0.0, le=1.0)
 
-    _v = field_validator("start", "goal")(_finite_vec)
+    _v = field_validator("start", "goal")(finite_vec)
 
     @field_validator("waypoints")
     @classmethod
     def _wps(cls, v: tuple[Vec3, ...]) -> tuple[Vec3, ...]:
         for w in v:
-            _finite_vec(w)
+            finite_vec(w)
         if v and len(v) < 2:
             raise ValueError("give at least two waypoints")
         return v
@@ -108,7 +100,7 @@ class RobotConfig(_Model):
         "default a = 1.4)",
     )
 
-    _v = field_validator("tool_offset")(_finite_vec)
+    _v = field_validator("tool_offset")(finite_vec)
 
 
 class SimConfig(_Model):
@@ -162,10 +154,12 @@ class Placement(_Model):
     start: Vec3 | None = None
     goal: Vec3 | None = None
 
-    @field_validator("position", "start", "goal")
+    _v = field_validator("position")(hand_vec)
+
+    @field_validator("start", "goal")
     @classmethod
     def _finite(cls, v: Vec3 | None) -> Vec3 | None:
-        return None if v is None else _finite_vec(v)
+        return None if v is None else finite_vec(v)
 
 
 class Reach(_Model):
@@ -176,7 +170,7 @@ class Reach(_Model):
     duration_s: float = Field(gt=0.05, le=30.0)
     dwell_s: float = Field(0.0, ge=0.0, le=600.0)
 
-    _v = field_validator("target")(_finite_vec)
+    _v = field_validator("target")(hand_vec)
 
 
 class RandomReaches(_Model):
@@ -190,6 +184,8 @@ class RandomReaches(_Model):
     dwell_min_s: float = Field(0.5, ge=0.0, le=600.0)
     dwell_max_s: float = Field(2.0, ge=0.0, le=600.0)
     horizon_s: float = Field(120.0, gt=0.0, le=3600.0)
+
+    _v = field_validator("box_min", "box_max")(hand_vec)
 
 
 class HumanConfig(_Model):
@@ -210,6 +206,9 @@ class HumanConfig(_Model):
     reaches: tuple[Reach, ...] = ()
     random: RandomReaches = RandomReaches()
     replay_csv: str | None = None
+    replay_max_mb: float = Field(
+        50.0, gt=0.0, le=10000.0, description="size limit of the replay file, MB"
+    )
     max_speed_mps: float = Field(1.6, gt=0.0, le=10.0, description="peak hand speed allowed")
     forearm: bool = True
     forearm_radius_m: float = Field(0.035, gt=0.0, le=0.3)
@@ -222,16 +221,20 @@ class HumanConfig(_Model):
     )
     push_max_n: float = Field(40.0, ge=0.0, le=1000.0, description="push force cap, N")
 
+    @field_validator("position", "rest")
+    @classmethod
+    def _in_workspace(cls, v: Vec3 | None) -> Vec3 | None:
+        return None if v is None else hand_vec(v)
+
     @model_validator(mode="after")
     def _some(self) -> HumanConfig:
-        if self.position is not None:
-            _finite_vec(self.position)
-            if self.motion != "static":  # the summary would report a hand never simulated
-                raise ValueError(
-                    f"human.position is ignored by human.motion = '{self.motion}' (only "
-                    "'static' places the hand there); drop human.position or set "
-                    "human.motion = 'static'"
-                )
+        if self.position is not None and self.motion != "static":
+            # the summary would report a hand never simulated
+            raise ValueError(
+                f"human.position is ignored by human.motion = '{self.motion}' (only "
+                "'static' places the hand there); drop human.position or set "
+                "human.motion = 'static'"
+            )
         if self.motion == "static" and self.position is None and not self.placements:
             raise ValueError("give human.position or at least one [[human.placements]]")
         if self.motion == "reaches" and not self.reaches:
@@ -288,7 +291,7 @@ class SceneObject(_Model):
     position: Vec3
     colour: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
 
-    _v = field_validator("position")(_finite_vec)
+    _v = field_validator("position")(finite_vec)
 
 
 class SceneConfig(_Model):

@@ -25,7 +25,7 @@ from cobotgear_cli.errors import ConfigError, Interrupted
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_json
 from cobotgear_cli.sim.setup import human_motion
 from cobotgear_cli.study.episodes import Episode, episode_jobs
-from cobotgear_cli.study.executor import run_ordered
+from cobotgear_cli.study.executor import check_scheduler, run_ordered
 from cobotgear_cli.study.identity import config_hash
 from cobotgear_cli.study.lock import output_lock
 from cobotgear_cli.study.manifest import write_manifest
@@ -189,6 +189,8 @@ def evaluate_cells(
     workers stay busy across cells; one evaluation table per cell, in order. Every cell's
     folder is locked for the whole batch."""
     check_request(task, episodes, controllers)
+    if scheduler:
+        check_scheduler(scheduler)
     for _out, cell in cells:  # validate the episode configs before locking or writing
         for job in episode_jobs(task, episodes, controllers, seed, cell)[: len(controllers)]:
             cfg = _episode_config(job)
