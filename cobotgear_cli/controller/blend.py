@@ -41,10 +41,15 @@ def blend_weight(rho_m: float, params: ControllerParams) -> float:
     """The avoidance weight w in [0, 1]; non-increasing in rho; with a taper band
     (``blend_taper_m`` > 0) it is 0 at rho = d_AT (I24)."""
     w = _raw_weight(rho_m, params)
-    band = min(params.blend_taper_m, 0.5 * (params.d_at - params.d_act))
+    band = params.blend_taper_m
+    half = 0.5 * (params.d_at - params.d_act)
+    if band > half:
+        band = half
     if band > 0.0:
-        w *= min(1.0, max(params.d_at - rho_m, 0.0) / band)
-    return min(max(w, 0.0), 1.0)
+        room = params.d_at - rho_m
+        if room < band:
+            w *= room / band if room > 0.0 else 0.0
+    return 1.0 if w > 1.0 else (w if w > 0.0 else 0.0)
 
 
 def blend_velocity(v_pc: Sequence[float], v_rep: Sequence[float], weight: float) -> Vec3:

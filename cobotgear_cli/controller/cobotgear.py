@@ -183,7 +183,8 @@ class CobotGearController(SafeController):
         if self.params.robot_point == "tcp" or wrist is None:
             return tcp
         start = v3(wrist)
-        return closest_on_segment(start, tcp, hand) if finite(start) else tcp
+        x = closest_on_segment(start, tcp, hand)
+        return x if x[0] - x[0] == 0.0 and x[1] - x[1] == 0.0 and x[2] - x[2] == 0.0 else tcp
 
     @staticmethod
     def _toward_base(tcp: Vec3) -> Vec3:

@@ -136,6 +136,10 @@ def limit_margin_scale(
     return s
 
 
+def _clip(x: float, limit: float) -> float:
+    return limit if x > limit else (-limit if x < -limit else x)
+
+
 def map_to_joints(
     jacobian: np.ndarray,
     twist: Sequence[float],
@@ -184,5 +188,5 @@ def map_to_joints(
                     room_factor = min(room_factor, max(room, 0.0) / margin)
     s = room_factor * min(max(extra_scale, 0.0), 1.0) / ratio
     # Rounding can leave |s dq_i| a hair above its limit: clip as the last word.
-    out = [min(max(d * s, -li), li) for d, li in zip(dq, lim, strict=True)]
+    out = [_clip(d * s, li) for d, li in zip(dq, lim, strict=True)]
     return JointCommand(np.array(out), lam2, s, w)

@@ -165,7 +165,8 @@ def repulsive_force(
     c1, c2 = senses if senses is not None else (None, None)
     if params.rotation_plane == "horizontal":
         t2 = horizontal_direction(v_dir, n_ro, toward_base, c1)
-        t3 = horizontal_direction(n_rg, n_ro, toward_base, c2)
+        same = c1 is not None and c1 == c2  # latched alike: one tangent for both
+        t3 = t2 if same else horizontal_direction(n_rg, n_ro, toward_base, c2)
     else:
         t2 = rotational_direction(v_dir, n_ro, toward_base, c1)
         t3 = rotational_direction(n_rg, n_ro, toward_base, c2)
