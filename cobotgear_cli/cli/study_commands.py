@@ -83,6 +83,14 @@ def evaluate(
         str | None, typer.Option("--scheduler", help="Dask scheduler, tcp://HOST:PORT")
     ] = None,
     resume: ResumeOpt = False,
+    distribution: Annotated[
+        str,
+        typer.Option(
+            "--distribution",
+            help="episode distribution: crossing (default; reaches, walks and clips that "
+            "cross the robot) or legacy (the first evaluation's random reaches)",
+        ),
+    ] = "crossing",
 ) -> None:
     """Randomized, paired episodes per controller: collision rates, clearance, overhead."""
     from cobotgear_cli.study.evaluate import evaluate as run_evaluation
@@ -101,6 +109,7 @@ def evaluate(
             scheduler=scheduler,
             resume=resume,
             progress=bar.update,
+            distribution=distribution,
         )
     wall = time.perf_counter() - t0
     typer.echo((out / "comparison.md").read_text())

@@ -1,10 +1,16 @@
 """The episode distributions of ``cobotgear evaluate`` (documented in docs/controllers.md).
 
-Episode i draws one human behaviour from the run seed (:func:`episode_seed`): reach
-targets, timing, hand speed (a fifth of the episodes are ISO 13855 worst-case approaches
-at up to 2.0 m/s), tracker noise and occlusion rates. Every controller faces exactly that
-episode (paired). The draws are config overrides as structured data (dotted key ->
-value), rounded as documented so that a seed gives the same episode everywhere.
+Episode i draws one human behaviour from the run seed (:func:`episode_seed`). Every
+controller faces exactly that episode (paired). The draws are config overrides as
+structured data (dotted key -> value), rounded as documented so that a seed gives the
+same episode everywhere. Two distributions:
+
+- ``crossing`` (the default, ``study/crossing.py``): interception and handover reaches
+  planned against the robot's nominal path, walks past, mocap clips and ISO 13855 worst
+  cases, with the whole-arm human;
+- ``legacy`` (:func:`legacy_values`): the random reaches of the first evaluation (reach
+  targets, timing, hand speed, a fifth of the episodes ISO 13855 worst-case approaches at
+  up to 2.0 m/s), kept so that old numbers can be reproduced exactly.
 """
 
 from __future__ import annotations
@@ -14,8 +20,13 @@ from typing import Any
 
 import numpy as np
 
-#: Share of worst-case (ISO 13855) episodes.
+from cobotgear_cli.errors import ConfigError
+
+#: Share of worst-case (ISO 13855) episodes of the legacy distribution.
 WORST_CASE_SHARE = 0.2
+#: The distributions ``evaluate --distribution`` takes; the first is the default.
+DISTRIBUTIONS = ("crossing", "legacy")
+DEFAULT_DISTRIBUTION = DISTRIBUTIONS[0]
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -38,14 +49,36 @@ class Episode:
     seed: int
     values: tuple[tuple[str, Any], ...]
     worst_case: bool
+    kind: str = "legacy"
 
     def overrides(self) -> dict[str, Any]:
         """The episode's overrides plus its controller, as dotted key -> value."""
         return {**dict(self.values), "controller.kind": self.controller}
 
 
-def episode_values(task: str, seed: int) -> tuple[tuple[tuple[str, Any], ...], bool]:
-    """The documented distributions of one episode: (overrides, worst case?)."""
+def check_distribution(distribution: str) -> None:
+    if distribution not in DISTRIBUTIONS:
+        raise ConfigError(
+            f"evaluation distribution {distribution!r}: choose {' or '.join(DISTRIBUTIONS)}"
+        )
+
+
+def episode_values(
+    task: str, seed: int, distribution: str = DEFAULT_DISTRIBUTION
+) -> tuple[tuple[tuple[str, Any], ...], bool, str]:
+    """One episode of ``distribution``: (overrides, worst case?, kind)."""
+    check_distribution(distribution)
+    if distribution == "legacy":
+        values, worst = legacy_values(task, seed)
+        return values, worst, "legacy"
+    from cobotgear_cli.study.crossing import crossing_values
+    from cobotgear_cli.study.nominal import nominal_path
+
+    return crossing_values(task, seed, nominal_path(task))
+
+
+def legacy_values(task: str, seed: int) -> tuple[tuple[tuple[str, Any], ...], bool]:
+    """The legacy distribution of one episode: (overrides, worst case?)."""
     rng = np.random.default_rng(seed)
     worst = bool(rng.uniform() < WORST_CASE_SHARE)
     values: list[tuple[str, Any]] = [
@@ -79,13 +112,17 @@ def episode_values(task: str, seed: int) -> tuple[tuple[tuple[str, Any], ...], b
 
 
 def episode_jobs(
-    task: str, episodes: int, controllers: tuple[str, ...], seed: int
+    task: str,
+    episodes: int,
+    controllers: tuple[str, ...],
+    seed: int,
+    distribution: str = DEFAULT_DISTRIBUTION,
 ) -> list[Episode]:
     """Every (episode, controller) job, in (episode, controller) order."""
     jobs = []
     for i in range(episodes):
         es = episode_seed(seed, i)
-        values, worst = episode_values(task, es)
+        values, worst, kind = episode_values(task, es, distribution)
         for c in controllers:
-            jobs.append(Episode(task, i, c, es, values, worst))
+            jobs.append(Episode(task, i, c, es, values, worst, kind))
     return jobs

@@ -22,7 +22,12 @@ from cobotgear_cli.controller.registry import CONTROLLER_NAMES
 from cobotgear_cli.errors import ConfigError, Interrupted
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_json
 from cobotgear_cli.sim.setup import human_motion
-from cobotgear_cli.study.episodes import Episode, episode_jobs
+from cobotgear_cli.study.episodes import (
+    DEFAULT_DISTRIBUTION,
+    Episode,
+    check_distribution,
+    episode_jobs,
+)
 from cobotgear_cli.study.executor import run_ordered
 from cobotgear_cli.study.resume import finished_episode_rows
 from cobotgear_cli.study.road import RunSpec, simulate_baseline, simulate_run
@@ -43,6 +48,7 @@ EVAL_COLUMNS = [
     "protective_stops",
     *[f"time_{m}_s" for m in MODES],
     "worst_case",
+    "episode_kind",
 ]
 
 
@@ -75,6 +81,7 @@ def run_episode(ep: Episode) -> dict[str, object]:
     for m in MODES:
         row[f"time_{m}_s"] = round(float(modes.get(m, 0)) * period, 6)
     row["worst_case"] = ep.worst_case
+    row["episode_kind"] = ep.kind
     return row
 
 
@@ -108,11 +115,14 @@ def evaluate(
     resume: bool = False,
     progress: Callable[[int], None] | None = None,
     report: bool = True,
+    distribution: str = DEFAULT_DISTRIBUTION,
 ) -> pd.DataFrame:
-    """Run the paired episodes and write evaluation.csv, comparison.csv/.md and (with
-    ``report``) the figures under ``out``; returns the evaluation table."""
+    """Run the paired episodes of ``distribution`` (study/episodes.py) and write
+    evaluation.csv, comparison.csv/.md and (with ``report``) the figures under ``out``;
+    returns the evaluation table."""
     _check(task, episodes, controllers)
-    jobs = episode_jobs(task, episodes, controllers, seed)
+    check_distribution(distribution)
+    jobs = episode_jobs(task, episodes, controllers, seed, distribution)
     for job in jobs[: len(controllers)]:  # validate the episode configs before writing
         cfg = _episode_config(job)
         human_motion(cfg, cfg.human.scenarios()[0], job.seed)
@@ -144,7 +154,8 @@ def evaluate(
         ) from None
     df = pd.DataFrame(ordered(), columns=EVAL_COLUMNS)
     df["overhead_s"] = df["task_time_s"].astype(float) - base
-    _write_tables(out, df, task, episodes, controllers, seed, base, report)
+    meta = {"distribution": distribution}
+    _write_tables(out, df, task, episodes, controllers, seed, base, report, meta)
     return df
 
 
@@ -162,6 +173,7 @@ def _write_tables(
     seed: int,
     base: float,
     report: bool,
+    meta: dict[str, object],
 ) -> None:
     from cobotgear_cli.report.evaluation import comparison_markdown, draw_evaluation
 
@@ -177,6 +189,7 @@ def _write_tables(
             "controllers": list(controllers),
             "seed": seed,
             "baseline_task_time_s": base,
+            **meta,
         },
     )
     if report:

@@ -1,0 +1,202 @@
+"""The default episode distribution (``crossing``): humans whose motion crosses the robot.
+
+Every episode draws one kind from :data:`MIX` (the task's shares) and builds it against
+the task's nominal robot path (``study/nominal.py``), so that the same seed gives the same
+overrides everywhere. The whole-arm human (``human.body = "whole_arm"``) is used, with the
+hand tracked only (the paper's setup). Kinds (documented in docs/controllers.md):
+
+- ``intercept``: reaches aimed at where the TCP (60 %), the wrist (25 %) or the forearm
+  (15 %) will be 0.3-1.0 s after the reach starts (stretched when 1.6 m/s peak needs
+  longer), dwelling 0.2-0.8 s; gaps of 1-4 s; until the nominal task time;
+- ``handover``: slower reaches (1.0-1.6 s) to a point of the TCP's path, arriving
+  0.5-2.0 s before the TCP passes there and dwelling until 1-3 s after;
+- ``walk_past``: the DeepMimic walk at 0.8-1.3 times its speed along +x or -x, timed to
+  pass the TCP's nominal position at a time uniform in the task, 0.05-0.30 m in front of
+  it (toward the person);
+- ``mocap``: a standing clip (:data:`MOCAP_CLIPS`) at x in [-0.4, 0.4] m, y in [1.1, 1.5] m,
+  facing the robot +-45 deg, at 0.7-1.3 times its speed (drawn again while the first pose
+  comes within 0.35 m of the robot's start);
+- ``worst_case``: intercept reaches at the ISO 13855 approach speeds, peak 1.6 or 2.0 m/s
+  (half each), aimed at the TCP or the wrist;
+- ``task`` (pick and place only): the legacy person doing their own task, whole-arm.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from cobotgear_cli.config import load_config
+from cobotgear_cli.config.human_body import MocapConfig, MocapPlacement
+from cobotgear_cli.sim.intercept import ROBOT_POINTS, NominalPath, PlannedReach, plan_reach
+from cobotgear_cli.sim.mocap import MocapMotion
+from cobotgear_cli.sim.pose import POSE_POINTS
+
+#: Episode kinds and their shares per task (each sums to 1).
+MIX: dict[str, tuple[tuple[str, float], ...]] = {
+    "triangle": (
+        ("intercept", 0.35),
+        ("handover", 0.15),
+        ("walk_past", 0.15),
+        ("mocap", 0.15),
+        ("worst_case", 0.20),
+    ),
+    "pick-and-place": (
+        ("task", 0.30),
+        ("intercept", 0.25),
+        ("handover", 0.10),
+        ("walk_past", 0.10),
+        ("mocap", 0.05),
+        ("worst_case", 0.20),
+    ),
+}
+#: Clips of the ``mocap`` kind: the standing ones (no floor work, no flips).
+MOCAP_CLIPS = ("punch", "kick", "dance_a", "dance_b", "spin", "spinkick", "jump")
+#: The DeepMimic walk's speed at speed scale 1: 1.24 m per 1.27 s cycle (measured from the
+#: clip's root displacement, docs/trackers.md).
+WALK_SPEED_MPS = 0.976
+#: Aim points of the intercept reaches and their shares.
+INTERCEPT_POINTS = (("tcp", 0.60), ("wrist", 0.25), ("forearm", 0.15))
+#: A mocap placement is drawn again while a point of the clip's first pose is closer than
+#: this to the robot's TCP, wrist or forearm at the start, m.
+MOCAP_START_CLEAR_M = 0.35
+#: ISO 13855 approach speeds (m/s): 1.6 (walking), 2.0 (arm within 500 mm).
+ISO_13855_SPEEDS = (1.6, 2.0)
+#: Peak speed of the ordinary reaches, m/s (ISO 13855's walking speed, the config default).
+REACH_SPEED_MPS = 1.6
+
+
+def _r(x: float, digits: int) -> float:
+    return float(f"{x:.{digits}f}")
+
+
+@lru_cache(maxsize=4)
+def _rest(task: str) -> tuple[float, float, float]:
+    return tuple(load_config(task).human.rest)  # type: ignore[return-value]
+
+
+@lru_cache(maxsize=4)
+def _floor_z(task: str) -> float:
+    return -load_config(task).robot.pedestal_height_m
+
+
+def _choice(rng: np.random.Generator, table: tuple[tuple[str, float], ...]) -> str:
+    names = [n for n, _ in table]
+    return names[int(rng.choice(len(names), p=[w for _, w in table]))]
+
+
+def _reaches(
+    kind: str, rng: np.random.Generator, path: NominalPath, rest: np.ndarray
+) -> tuple[list[PlannedReach], float]:
+    """The reaches of an intercept, handover or worst-case episode, and their peak speed."""
+    speed = float(rng.choice(ISO_13855_SPEEDS)) if kind == "worst_case" else REACH_SPEED_MPS
+    out: list[PlannedReach] = []
+    cursor = float(rng.uniform(0.5, 3.0))
+    while True:
+        if kind == "handover":
+            t_pass = cursor + float(rng.uniform(1.5, 4.0))
+            early = float(rng.uniform(0.5, 2.0))
+            dur = float(rng.uniform(1.0, 1.6))
+            dwell = early + float(rng.uniform(1.0, 3.0))
+            r = plan_reach(path, "tcp", rest, cursor, t_pass - early, dur, dwell, speed)
+        elif kind == "intercept":
+            point = _choice(rng, INTERCEPT_POINTS)
+            lead = float(rng.uniform(0.3, 1.0))
+            dwell = float(rng.uniform(0.2, 0.8))
+            r = plan_reach(path, point, rest, cursor, cursor + lead, lead, dwell, speed)
+        else:  # worst case: as fast as the approach speed allows
+            point = "tcp" if rng.uniform() < 0.6 else "wrist"
+            dwell = float(rng.uniform(0.2, 0.8))
+            r = plan_reach(path, point, rest, cursor, cursor + 0.06, 0.06, dwell, speed)
+        if r.arrive_s > path.end_s:
+            break
+        out.append(r)
+        cursor = r.end_s + float(rng.uniform(1.0, 4.0))
+    return out, speed
+
+
+def _walk(rng: np.random.Generator, path: NominalPath) -> list[tuple[str, Any]]:
+    scale = _r(rng.uniform(0.8, 1.3), 3)
+    t_cross = float(rng.uniform(1.5, max(2.0, path.end_s - 1.0)))
+    direction = 1.0 if rng.uniform() < 0.5 else -1.0
+    tcp = path.at("tcp", t_cross)
+    y_line = tcp[1] + float(rng.uniform(0.05, 0.30))
+    x0 = tcp[0] - direction * scale * WALK_SPEED_MPS * t_cross
+    return [
+        ("human.motion", "mocap"),
+        ("human.mocap.clip", "walk"),
+        ("human.mocap.speed_scale", scale),
+        ("human.mocap.placement.position", [_r(x0, 4), _r(y_line, 4)]),
+        ("human.mocap.placement.facing_deg", 0.0 if direction > 0 else 180.0),
+    ]
+
+
+def _first_pose_clear(
+    clip: str, xy: list[float], facing: float, task: str, path: NominalPath
+) -> bool:
+    """Whether every point of the clip's first pose is MOCAP_START_CLEAR_M from the robot's
+    points at the start (an overlap at t = 0 is refused by the run)."""
+    cfg = MocapConfig(clip=clip, placement=MocapPlacement(position=tuple(xy), facing_deg=facing))
+    pose = MocapMotion(cfg, _floor_z(task)).pose_at(0.0)
+    robot = [path.at(p, 0.0) for p in ROBOT_POINTS]
+    return all(
+        float(np.linalg.norm(pose.point(h) - r)) >= MOCAP_START_CLEAR_M
+        for h in POSE_POINTS
+        for r in robot
+    )
+
+
+def _mocap(rng: np.random.Generator, task: str, path: NominalPath) -> list[tuple[str, Any]]:
+    for _ in range(100):
+        clip = MOCAP_CLIPS[int(rng.integers(len(MOCAP_CLIPS)))]
+        scale = _r(rng.uniform(0.7, 1.3), 3)
+        xy = [_r(rng.uniform(-0.4, 0.4), 4), _r(rng.uniform(1.1, 1.5), 4)]
+        facing = _r(-90.0 + rng.uniform(-45.0, 45.0), 3)
+        if _first_pose_clear(clip, xy, facing, task, path):
+            break
+    return [
+        ("human.motion", "mocap"),
+        ("human.mocap.clip", clip),
+        ("human.mocap.speed_scale", scale),
+        ("human.mocap.placement.position", xy),
+        ("human.mocap.placement.facing_deg", facing),
+    ]
+
+
+def crossing_values(
+    task: str, seed: int, path: NominalPath
+) -> tuple[tuple[tuple[str, Any], ...], bool, str]:
+    """One episode of the ``crossing`` distribution: (overrides, worst case?, kind)."""
+    rng = np.random.default_rng(seed)
+    kind = _choice(rng, MIX[task])
+    values: list[tuple[str, Any]] = [
+        ("tracker.htc_vive.noise_sd_xy_m", _r(rng.uniform(0.0005, 0.003), 6)),
+        ("tracker.htc_vive.glitch_rate_per_s", _r(rng.uniform(0.0, 0.2), 4)),
+        ("tracker.antilatency.occlusion_rate_per_s", _r(rng.uniform(0.0, 0.2), 4)),
+        ("human.body", "whole_arm"),
+    ]
+    if kind in ("intercept", "handover", "worst_case"):
+        base = _rest(task)
+        rest = np.array([_r(base[0] + rng.uniform(-0.3, 0.3), 4), base[1], base[2]])
+        reaches, speed = _reaches(kind, rng, path, rest)
+        values += [("human.rest", [float(v) for v in rest]), ("human.max_speed_mps", speed)]
+        if reaches:
+            values += [
+                ("human.motion", "reaches"),
+                ("human.reaches", [r.as_override() for r in reaches]),
+            ]
+        else:  # pragma: no cover - a task shorter than one reach
+            values += [("human.motion", "static"), ("human.position", list(rest))]
+    elif kind == "walk_past":
+        values += _walk(rng, path)
+    elif kind == "mocap":
+        values += _mocap(rng, task, path)
+    else:  # the person's own pick-and-place task
+        values += [
+            ("scene.human_start_s", _r(rng.uniform(2.0, 14.0), 3)),
+            ("scene.human_reach_s", _r(rng.uniform(0.5, 1.5), 3)),
+            ("scene.human_grasp_s", _r(rng.uniform(0.5, 4.0), 3)),
+        ]
+    return tuple(values), kind == "worst_case", kind
