@@ -5,18 +5,19 @@ the task's nominal robot path (``study/nominal.py``), so that the same seed give
 overrides everywhere. The whole-arm human (``human.body = "whole_arm"``) is used, with the
 hand tracked only (the paper's setup). Kinds (documented in docs/controllers.md):
 
-- ``intercept``: reaches aimed at where the TCP (60 %), the wrist (25 %) or the forearm
-  (15 %) will be 0.3-1.0 s after the reach starts (stretched when 1.6 m/s peak needs
-  longer), dwelling 0.2-0.8 s; gaps of 1-4 s; until the nominal task time;
-- ``handover``: slower reaches (1.0-1.6 s) to a point of the TCP's path, arriving
+- ``intercept``: 1-3 reaches aimed at where the TCP (60 %), the wrist (25 %) or the
+  forearm (15 %) will be 0.3-1.0 s after the reach starts (stretched when 1.6 m/s peak
+  needs longer), dwelling 0.2-0.8 s; the first starts at 0.5-6 s, gaps of 1-6 s; none
+  arrives after the nominal task time;
+- ``handover``: 1-3 slower reaches (1.0-1.6 s) to a point of the TCP's path, arriving
   0.5-2.0 s before the TCP passes there and dwelling until 1-3 s after;
 - ``walk_past``: the DeepMimic walk at 0.8-1.3 times its speed along +x or -x, timed to
   pass the TCP's nominal position at a time uniform in the task, 0.05-0.30 m in front of
   it (toward the person);
 - ``mocap``: a standing clip (:data:`MOCAP_CLIPS`) at x in [-0.4, 0.4] m, y in [1.1, 1.5] m,
-  facing the robot +-45 deg, at 0.7-1.3 times its speed (drawn again while the first pose
+  facing the robot +-45 deg, at 0.5-1.0 times its recorded speed (drawn again while the first pose
   comes within 0.35 m of the robot's start);
-- ``worst_case``: intercept reaches at the ISO 13855 approach speeds, peak 1.6 or 2.0 m/s
+- ``worst_case``: 1-3 intercept reaches at the ISO 13855 approach speeds, peak 1.6 or 2.0 m/s
   (half each), aimed at the TCP or the wrist;
 - ``task`` (pick and place only): the legacy person doing their own task, whole-arm.
 """
@@ -64,6 +65,9 @@ INTERCEPT_POINTS = (("tcp", 0.60), ("wrist", 0.25), ("forearm", 0.15))
 MOCAP_START_CLEAR_M = 0.35
 #: ISO 13855 approach speeds (m/s): 1.6 (walking), 2.0 (arm within 500 mm).
 ISO_13855_SPEEDS = (1.6, 2.0)
+#: Reaches per intercept, handover or worst-case episode: 1 to this many (uniform), so that
+#: an episode's contact is not a near-certainty for every controller.
+MAX_REACHES = 3
 #: Peak speed of the ordinary reaches, m/s (ISO 13855's walking speed, the config default).
 REACH_SPEED_MPS = 1.6
 
@@ -93,8 +97,9 @@ def _reaches(
     """The reaches of an intercept, handover or worst-case episode, and their peak speed."""
     speed = float(rng.choice(ISO_13855_SPEEDS)) if kind == "worst_case" else REACH_SPEED_MPS
     out: list[PlannedReach] = []
-    cursor = float(rng.uniform(0.5, 3.0))
-    while True:
+    count = int(rng.integers(1, MAX_REACHES + 1))
+    cursor = float(rng.uniform(0.5, 6.0))
+    while len(out) < count:
         if kind == "handover":
             t_pass = cursor + float(rng.uniform(1.5, 4.0))
             early = float(rng.uniform(0.5, 2.0))
@@ -113,7 +118,7 @@ def _reaches(
         if r.arrive_s > path.end_s:
             break
         out.append(r)
-        cursor = r.end_s + float(rng.uniform(1.0, 4.0))
+        cursor = r.end_s + float(rng.uniform(1.0, 6.0))
     return out, speed
 
 
@@ -151,7 +156,7 @@ def _first_pose_clear(
 def _mocap(rng: np.random.Generator, task: str, path: NominalPath) -> list[tuple[str, Any]]:
     for _ in range(100):
         clip = MOCAP_CLIPS[int(rng.integers(len(MOCAP_CLIPS)))]
-        scale = _r(rng.uniform(0.7, 1.3), 3)
+        scale = _r(rng.uniform(0.5, 1.0), 3)
         xy = [_r(rng.uniform(-0.4, 0.4), 4), _r(rng.uniform(1.1, 1.5), 4)]
         facing = _r(-90.0 + rng.uniform(-45.0, 45.0), 3)
         if _first_pose_clear(clip, xy, facing, task, path):

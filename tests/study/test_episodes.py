@@ -17,7 +17,13 @@ from cobotgear_cli.sim.setup import (
     robot_model,
     start_configuration,
 )
-from cobotgear_cli.study.crossing import MIX, MOCAP_CLIPS, _first_pose_clear, crossing_values
+from cobotgear_cli.study.crossing import (
+    MAX_REACHES,
+    MIX,
+    MOCAP_CLIPS,
+    _first_pose_clear,
+    crossing_values,
+)
 from cobotgear_cli.study.episodes import Episode, episode_jobs, episode_seed, episode_values
 from cobotgear_cli.study.nominal import nominal_path
 
@@ -69,6 +75,7 @@ def test_interception_reaches_meet_a_robot_point_at_their_arrival(draws, path, k
 
 def test_intercept_leads_and_speeds(draws):
     for values in _of(draws, "intercept"):
+        assert 1 <= len(dict(values)["human.reaches"]) <= MAX_REACHES
         cfg, motion = _motion(values)
         assert motion.peak_speed() <= 1.6 + 1e-9
         for r in dict(values)["human.reaches"]:
@@ -123,7 +130,7 @@ def test_mocap_placements_are_in_the_documented_ranges(draws):
         assert v["human.mocap.clip"] in MOCAP_CLIPS
         assert -0.4 <= x <= 0.4 and 1.1 <= y <= 1.5
         assert -135.0 <= v["human.mocap.placement.facing_deg"] <= -45.0
-        assert 0.7 <= v["human.mocap.speed_scale"] <= 1.3
+        assert 0.5 <= v["human.mocap.speed_scale"] <= 1.0
 
 
 def test_every_episode_starts_clear_of_the_robot(draws, path):
@@ -185,8 +192,9 @@ def test_legacy_gives_the_first_evaluations_overrides_exactly():
         assert kind == "legacy" and worst == g["worst_case"]
         assert json.loads(json.dumps(values)) == g["values"]
     # negative control: the default distribution is not the legacy one
-    assert json.loads(json.dumps(episode_values("triangle", golden[0]["episode_seed"])[0])) != (
-        golden[0]["values"]
+    assert (
+        json.loads(json.dumps(episode_values("triangle", golden[0]["episode_seed"])[0]))
+        != (golden[0]["values"])
     )
 
 
