@@ -8,7 +8,7 @@ hand tracked only (the paper's setup). Kinds (documented in docs/controllers.md)
 - ``intercept``: 1-3 reaches aimed at where the TCP (60 %), the wrist (25 %) or the
   forearm (15 %) will be 0.3-1.0 s after the reach starts (stretched when 1.6 m/s peak
   needs longer), dwelling 0.2-0.8 s; the first starts at 0.5-6 s, gaps of 1-6 s; none
-  arrives after the nominal task time;
+  arrives after the nominal task time or aims more than 1.1 m from the rest position;
 - ``handover``: 1-3 slower reaches (1.0-1.6 s) to a point of the TCP's path, arriving
   0.5-2.0 s before the TCP passes there and dwelling until 1-3 s after;
 - ``walk_past``: the DeepMimic walk at 0.8-1.3 times its speed along +x or -x, timed to
@@ -68,6 +68,9 @@ ISO_13855_SPEEDS = (1.6, 2.0)
 #: Reaches per intercept, handover or worst-case episode: 1 to this many (uniform), so that
 #: an episode's contact is not a near-certainty for every controller.
 MAX_REACHES = 3
+#: Longest hand travel from the rest position, m: a step in and a full arm (the scripted
+#: body follows the hand, docs/interpretation.md W3); farther targets are skipped.
+MAX_REACH_M = 1.1
 #: Peak speed of the ordinary reaches, m/s (ISO 13855's walking speed, the config default).
 REACH_SPEED_MPS = 1.6
 
@@ -117,6 +120,9 @@ def _reaches(
             r = plan_reach(path, point, rest, cursor, cursor + 0.06, 0.06, dwell, speed)
         if r.arrive_s > path.end_s:
             break
+        if float(np.linalg.norm(np.subtract(r.target, rest))) > MAX_REACH_M:
+            cursor += 0.5  # out of the person's reach from where they stand: a bit later
+            continue
         out.append(r)
         cursor = r.end_s + float(rng.uniform(1.0, 6.0))
     return out, speed

@@ -13,7 +13,7 @@ def _line_path() -> NominalPath:
     """A TCP moving at 0.2 m/s along x for 20 s (the triangle's speed)."""
     t = np.arange(0.0, 20.0001, 0.05)
     tcp = np.stack([-0.3 + 0.2 * (t % 3.0), np.full_like(t, 0.8), np.full_like(t, 0.6)], axis=1)
-    return NominalPath(t, {"tcp": tcp, "wrist": tcp + [0, -0.1, 0.2]}, 20.0)
+    return NominalPath(t, {"tcp": tcp, "wrist": tcp + np.array([0.0, -0.1, 0.2])}, 20.0)
 
 
 def _hand(reach):

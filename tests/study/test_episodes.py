@@ -18,6 +18,7 @@ from cobotgear_cli.sim.setup import (
     start_configuration,
 )
 from cobotgear_cli.study.crossing import (
+    MAX_REACH_M,
     MAX_REACHES,
     MIX,
     MOCAP_CLIPS,
@@ -79,6 +80,7 @@ def test_intercept_leads_and_speeds(draws):
         cfg, motion = _motion(values)
         assert motion.peak_speed() <= 1.6 + 1e-9
         for r in dict(values)["human.reaches"]:
+            assert np.linalg.norm(np.subtract(r["target"], cfg.human.rest)) <= MAX_REACH_M
             need = 1.875 * np.linalg.norm(np.subtract(r["target"], cfg.human.rest)) / 1.6
             assert 0.3 - 1e-9 <= r["duration_s"] <= max(1.0, need) + 0.002
 
