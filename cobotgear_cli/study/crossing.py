@@ -12,8 +12,8 @@ hand tracked only (the paper's setup). Kinds (documented in docs/controllers.md)
 - ``handover``: 1-3 slower reaches (1.0-1.6 s) to a point of the TCP's path, arriving
   0.5-2.0 s before the TCP passes there and dwelling until 1-3 s after;
 - ``walk_past``: the DeepMimic walk at 0.8-1.3 times its speed along +x or -x, timed to
-  pass the TCP's nominal position at a time uniform in the task, 0.05-0.30 m in front of
-  it (toward the person);
+  pass the TCP's nominal position at a time uniform in the task, the pelvis -0.05 to
+  0.25 m in front of it (toward the person);
 - ``mocap``: a standing clip (:data:`MOCAP_CLIPS`) at x in [-0.4, 0.4] m, y in [1.1, 1.5] m,
   facing the robot +-45 deg, at 0.5-1.0 times its recorded speed (drawn again while the first pose
   comes within 0.35 m of the robot's start);
@@ -133,7 +133,7 @@ def _walk(rng: np.random.Generator, path: NominalPath) -> list[tuple[str, Any]]:
     t_cross = float(rng.uniform(1.5, max(2.0, path.end_s - 1.0)))
     direction = 1.0 if rng.uniform() < 0.5 else -1.0
     tcp = path.at("tcp", t_cross)
-    y_line = tcp[1] + float(rng.uniform(0.05, 0.30))
+    y_line = tcp[1] + float(rng.uniform(-0.05, 0.25))
     x0 = tcp[0] - direction * scale * WALK_SPEED_MPS * t_cross
     return [
         ("human.motion", "mocap"),

@@ -118,7 +118,7 @@ def test_walk_past_crosses_the_workspace(draws, path):
         along = direction * pelvis[:, 0]
         assert along[0] < -0.6 and along.max() > 0.6  # from one side to the other
         d = [np.linalg.norm((pelvis[i] - path.at("tcp", t))[:2]) for i, t in enumerate(ts)]
-        assert min(d) < 0.45  # passes the TCP, torso radius 0.15 m plus 0.05-0.30 m
+        assert min(d) < 0.45  # passes the TCP, torso radius 0.15 m plus up to 0.25 m
     # negative control: facing +y the same walk leaves the workspace without crossing it
     cfg, motion = _motion({**dict(v), "human.mocap.placement.facing_deg": 90.0})
     pelvis_x = [motion.pose_at(t).pelvis[0] for t in np.arange(0.0, path.end_s, 0.05)]
