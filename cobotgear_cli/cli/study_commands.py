@@ -93,8 +93,10 @@ def evaluate(
     ] = "crossing",
 ) -> None:
     """Randomized, paired episodes per controller: collision rates, clearance, overhead."""
+    from cobotgear_cli.study.episodes import check_distribution
     from cobotgear_cli.study.evaluate import evaluate as run_evaluation
 
+    check_distribution(distribution)  # before the progress bar: one line on bad input
     names = tuple(c.strip() for c in controllers.split(",") if c.strip())
     t0 = time.perf_counter()
     total = episodes * len(names)

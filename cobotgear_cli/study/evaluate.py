@@ -128,6 +128,8 @@ def evaluate(
         human_motion(cfg, cfg.human.scenarios()[0], job.seed)
     path = out / "evaluation.csv"
     done = finished_episode_rows(path) if resume else {}
+    same = {(j.episode, j.controller): (j.seed, j.kind) for j in jobs}
+    done = {k: r for k, r in done.items() if _row_id(r) == same.get(k)}  # same episode only
     todo = [j for j in jobs if (j.episode, j.controller) not in done]
     order = {(j.episode, j.controller): k for k, j in enumerate(jobs)}
 
@@ -157,6 +159,12 @@ def evaluate(
     meta = {"distribution": distribution}
     _write_tables(out, df, task, episodes, controllers, seed, base, report, meta)
     return df
+
+
+def _row_id(row: dict) -> tuple[int, str]:
+    """(seed, episode kind) of a finished row (rows from before the kinds are legacy)."""
+    kind = row.get("episode_kind", "legacy")
+    return int(row["seed"]), kind if isinstance(kind, str) else "legacy"
 
 
 def _job(item: Episode | str) -> dict[str, object] | float:

@@ -203,3 +203,17 @@ def test_legacy_gives_the_first_evaluations_overrides_exactly():
 def test_unknown_distribution_is_refused():
     with pytest.raises(ConfigError, match="crossing or legacy"):
         episode_values("triangle", 1, "nope")
+
+
+def test_cli_refuses_an_unknown_distribution_in_one_line(tmp_path):
+    from typer.testing import CliRunner
+
+    from cobotgear_cli.cli import app
+
+    out = tmp_path / "ev"
+    r = CliRunner().invoke(
+        app, ["evaluate", "--episodes", "1", "--distribution", "uniform", "--out", str(out)]
+    )
+    assert r.exit_code == 2, r.output
+    assert "crossing or legacy" in r.output and len(r.output.strip().splitlines()) == 1
+    assert not out.exists()

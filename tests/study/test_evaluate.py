@@ -53,3 +53,11 @@ def test_wilson_interval():
     assert lo == 0.0 and 0.25 < hi < 0.35
     lo, hi = wilson(5, 10)
     assert lo < 0.5 < hi
+
+
+def test_resume_redoes_rows_of_another_distribution(tmp_path):
+    out = tmp_path / "ev"
+    first = evaluate("triangle", 1, ("none",), out, seed=2, workers=1, distribution="legacy")
+    assert list(first["episode_kind"]) == ["legacy"]
+    again = evaluate("triangle", 1, ("none",), out, seed=2, workers=1, resume=True)
+    assert list(again["episode_kind"]) != ["legacy"]  # the crossing episode, simulated anew
