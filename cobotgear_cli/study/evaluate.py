@@ -29,6 +29,7 @@ from cobotgear_cli.study.episodes import (
     episode_jobs,
 )
 from cobotgear_cli.study.executor import run_ordered
+from cobotgear_cli.study.nominal import nominal_task_time
 from cobotgear_cli.study.resume import finished_episode_rows
 from cobotgear_cli.study.road import RunSpec, simulate_baseline, simulate_run
 
@@ -136,9 +137,11 @@ def evaluate(
     def ordered() -> list[dict]:
         return [done[k] for k in sorted(done, key=order.__getitem__) if k in order]
 
-    # the baseline is one more job, first, so that it overlaps the episodes
-    items: list[Episode | str] = [task, *todo]
-    base = float("nan")
+    # the baseline is one more job, first, so that it overlaps the episodes; the crossing
+    # distribution has simulated it already (its nominal path)
+    crossing = distribution != "legacy"
+    items: list[Episode | str] = [*todo] if crossing else [task, *todo]
+    base = nominal_task_time(task) if crossing else float("nan")
     try:
         for item, row in run_ordered(_job, items, workers, scheduler):
             if isinstance(item, str):

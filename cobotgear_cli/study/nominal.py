@@ -13,14 +13,24 @@ from cobotgear_cli.study.road import RunSpec, simulate_baseline
 
 
 @lru_cache(maxsize=4)
-def nominal_path(task: str) -> NominalPath:
-    """The robot points of ``task``'s experiment file run by ``none`` without the human."""
+def _nominal(task: str) -> tuple[NominalPath, float]:
     cfg = load_config(task, values={"controller.kind": "none"})
     spec = RunSpec("nominal", task, cfg.human.scenarios()[0], cfg, 0)
     res = simulate_baseline(spec)
     model = robot_model(tuple(cfg.robot.tool_offset))
-    end = res.summary.task_time_s
+    task_time = res.summary.task_time_s
     trace = res.outcome.trace
-    if end != end:  # not completed: plan against the whole trace
-        end = float(trace["t"].iloc[-1])
-    return path_from_trace(trace, model.frame_position_in_base, end)
+    end = task_time if task_time == task_time else float(trace["t"].iloc[-1])
+    return path_from_trace(trace, model.frame_position_in_base, end), task_time
+
+
+def nominal_path(task: str) -> NominalPath:
+    """The robot points of ``task``'s experiment file run by ``none`` without the human
+    (planned against the whole trace when that run does not complete)."""
+    return _nominal(task)[0]
+
+
+def nominal_task_time(task: str) -> float:
+    """The task time of that run (NaN when it does not complete): ``evaluate``'s baseline,
+    the same simulation as ``study/evaluate.py``'s ``baseline_time``."""
+    return _nominal(task)[1]

@@ -217,3 +217,10 @@ def test_cli_refuses_an_unknown_distribution_in_one_line(tmp_path):
     assert r.exit_code == 2, r.output
     assert "crossing or legacy" in r.output and len(r.output.strip().splitlines()) == 1
     assert not out.exists()
+
+
+def test_the_nominal_task_time_is_the_evaluation_baseline():
+    from cobotgear_cli.study.evaluate import baseline_time
+    from cobotgear_cli.study.nominal import nominal_task_time
+
+    assert nominal_task_time("triangle") == baseline_time("triangle")
