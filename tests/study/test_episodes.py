@@ -224,3 +224,17 @@ def test_the_nominal_task_time_is_the_evaluation_baseline():
     from cobotgear_cli.study.nominal import nominal_task_time
 
     assert nominal_task_time("triangle") == baseline_time("triangle")
+
+
+def test_pick_and_place_episodes_are_valid_and_start_clear():
+    path = nominal_path("pick-and-place")
+    model = robot_model((0.0, 0.0, 0.1))
+    draws = [crossing_values("pick-and-place", s, path) for s in SEEDS[:24]]
+    assert {"task", "intercept", "worst_case"} <= {k for _, _, k in draws}
+    for values, _, kind in draws:
+        cfg = load_config("pick-and-place", values=dict(values))
+        assert cfg.human.body == "whole_arm"
+        assert (cfg.human.motion == "task") == (kind == "task")
+        motion = human_motion(cfg, cfg.human.scenarios()[0], 0)
+        q0, _ = start_configuration(model, cfg)
+        check_start_clear(cfg, cfg.human.scenarios()[0], q0, motion)
