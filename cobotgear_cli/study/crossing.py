@@ -144,7 +144,7 @@ def _walk(rng: np.random.Generator, path: NominalPath) -> list[tuple[str, Any]]:
     ]
 
 
-def _first_pose_clear(
+def first_pose_clear(
     clip: str, xy: list[float], facing: float, task: str, path: NominalPath
 ) -> bool:
     """Whether every point of the clip's first pose is MOCAP_START_CLEAR_M from the robot's
@@ -165,7 +165,7 @@ def _mocap(rng: np.random.Generator, task: str, path: NominalPath) -> list[tuple
         scale = _r(rng.uniform(0.5, 1.0), 3)
         xy = [_r(rng.uniform(-0.4, 0.4), 4), _r(rng.uniform(1.1, 1.5), 4)]
         facing = _r(-90.0 + rng.uniform(-45.0, 45.0), 3)
-        if _first_pose_clear(clip, xy, facing, task, path):
+        if first_pose_clear(clip, xy, facing, task, path):
             break
     return [
         ("human.motion", "mocap"),

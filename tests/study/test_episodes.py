@@ -22,8 +22,8 @@ from cobotgear_cli.study.crossing import (
     MAX_REACHES,
     MIX,
     MOCAP_CLIPS,
-    _first_pose_clear,
     crossing_values,
+    first_pose_clear,
 )
 from cobotgear_cli.study.episodes import Episode, episode_jobs, episode_seed, episode_values
 from cobotgear_cli.study.nominal import nominal_path
@@ -149,7 +149,7 @@ def test_every_episode_starts_clear_of_the_robot(draws, path):
         "human.mocap.placement.position": [-0.2129, 1.1597],
         "human.mocap.placement.facing_deg": -100.054,
     }
-    assert not _first_pose_clear("dance_a", [-0.2129, 1.1597], -100.054, "triangle", path)
+    assert not first_pose_clear("dance_a", [-0.2129, 1.1597], -100.054, "triangle", path)
     cfg, motion = _motion(bad)
     q0, _ = start_configuration(model, cfg)
     with pytest.raises(ConfigError, match="overlaps"):
