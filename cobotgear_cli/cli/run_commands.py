@@ -60,10 +60,16 @@ TASK_COLUMNS = [
 
 def _experiment(req: ExperimentRequest) -> None:
     """Plan, run with a progress bar, and print the summary of one request."""
-    from cobotgear_cli.study.experiment import plan_request, run_experiment, runs_to_do
+    from cobotgear_cli.study.experiment import (
+        plan_request,
+        preflight,
+        run_experiment,
+        runs_to_do,
+    )
 
     t0 = time.perf_counter()
     p = plan_request(req)
+    preflight(p)
     label = f"{p.experiment} {'sweep ' + p.sweep if p.sweep != 'none' else 'run'}"
     todo = runs_to_do(p, req.resume)
     with typer.progressbar(length=todo, label=label, file=sys.stderr) as bar:
@@ -75,6 +81,18 @@ def _experiment(req: ExperimentRequest) -> None:
     cols = TASK_COLUMNS if is_task else POINT_COLUMNS
     typer.echo(df[cols].to_string(index=False, float_format=lambda v: f"{v:.4f}"))
     pngs = ", ".join(str(f) for f in done.figures if f.suffix == ".png")
+    res = done.result
+    if req.resume:
+        typer.echo(
+            f"resume: kept {res.kept} finished run(s) (same config_hash, files match their "
+            f"manifest), reran {len(p.runs) - res.kept}"
+        )
+    if res.stale:
+        stale = p.out_dir / "stale"
+        where = stale / res.stale[0].relative_to(stale).parts[0]
+        names = ", ".join(str(s.relative_to(where)) for s in res.stale[:4])
+        more = f" and {len(res.stale) - 4} more" if len(res.stale) > 4 else ""
+        typer.echo(f"moved aside what this command does not produce: {names}{more} -> {where}/")
     typer.echo(
         f"wrote {p.out_dir}/summary.csv, {len(p.runs)} traces, {pngs} "
         f"in {time.perf_counter() - t0:.1f} s"

@@ -12,12 +12,14 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from cobotgear_cli.controller.arm_params import ArmParams
+from cobotgear_cli.controller.cbf_params import CbfParams
+
 BlendForm = Literal["exp_rate", "exp_rate_shifted", "exp_length"]
 TanhForm = Literal["elementwise", "norm"]
 VelocitySource = Literal["measured", "commanded"]
 AngleVelocity = Literal["measured", "commanded", "nominal"]
 CRule = Literal["per_tick", "latched"]
-BaseReference = Literal["origin", "axis"]
 RotationPlane = Literal["printed", "horizontal"]
 RobotPoint = Literal["tcp", "rigid_end"]
 
@@ -94,11 +96,6 @@ class ControllerParams(BaseModel):
         description="velocity whose angle to n_RO classifies the obstacle: measured v_R, the "
         "last command, or the position controller's nominal v_PC",
     )
-    base_reference: BaseReference = Field(
-        "axis",
-        description="where 'toward the robot base' points: the base origin (-x_R) or the "
-        "base's vertical axis (-x_R with its z component removed)",
-    )
     rotation_plane: RotationPlane = Field(
         "horizontal",
         description="directions of F_rep2/F_rep3: as printed (eqs. 5-9), or horizontal "
@@ -167,6 +164,8 @@ class ControllerParams(BaseModel):
     ssm_separation_offset_m: float = Field(
         0.04, ge=0.0, le=1.0, description="ssm: separation = d_RO minus this (hand radius)"
     )
+    arm: ArmParams = Field(default_factory=lambda: ArmParams())
+    cbf: CbfParams = Field(default_factory=lambda: CbfParams())
     dls_w0: float = Field(
         0.01, gt=0.0, le=1.0, description="manipulability below which damping starts"
     )

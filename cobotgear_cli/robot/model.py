@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from cobotgear_cli.controller.state import JointLimits
+from cobotgear_cli.controller.state import JointLimits, PointJacobian
 from cobotgear_cli.errors import UnreachableError
 from cobotgear_cli.robot.urdf import ur10_urdf
 
@@ -23,6 +23,20 @@ from cobotgear_cli.robot.urdf import ur10_urdf
 UR10_SPEED_LIMITS_RADPS = np.array([2.0944, 2.0944, 3.1416, 3.1416, 3.1416, 3.1416])
 #: Elbow-up, tool-down seed for inverse kinematics (rad); its pan angle is re-aimed.
 ELBOW_UP_SEED_RAD = np.array([0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0])
+#: The arm's links as capsules for ``cobotgear-arm``, ``ssm`` and ``cbf``: (name, parent
+#: joint, start and end in the joint frame m, radius m). The segments follow the URDF's
+#: joint placements (upper arm 0.612 m, elbow offset 0.1719 m, forearm 0.5723 m, wrist
+#: offsets 0.1149, 0.1157, 0.0922 m); the radii are fitted so that the capsule distance
+#: does not exceed PyBullet's mesh distance by more than about a centimetre (docs/controllers.md).
+#: The tool (tool0 to the TCP, radius ``robot.tool_radius_m``) is added from the offset.
+ARM_LINKS: tuple[tuple[str, str, tuple[float, ...], tuple[float, ...], float], ...] = (
+    ("upper_arm", "shoulder_lift_joint", (0.0, 0.0, 0.0), (0.0, 0.0, 0.612), 0.09),
+    ("elbow", "shoulder_lift_joint", (0.0, 0.0, 0.612), (0.0, -0.1719, 0.612), 0.08),
+    ("forearm", "elbow_joint", (0.0, 0.0, 0.0), (0.0, 0.0, 0.5723), 0.07),
+    ("wrist_1", "wrist_1_joint", (0.0, 0.0, 0.0), (0.0, 0.1149, 0.0), 0.06),
+    ("wrist_2", "wrist_2_joint", (0.0, 0.0, 0.0), (0.0, 0.0, 0.1157), 0.06),
+    ("wrist_3", "wrist_3_joint", (0.0, 0.0, 0.0), (0.0, 0.0922, 0.0), 0.06),
+)
 JOINT_NAMES = (
     "shoulder_pan_joint",
     "shoulder_lift_joint",
@@ -76,6 +90,7 @@ class UR10Model:
         self.tcp_frame = self.model.addFrame(
             pin.Frame("tcp", f.parentJoint, tool0, f.placement * offset, pin.FrameType.OP_FRAME)
         )
+        self._control_points = self._add_control_points(f, tool0, offset)
         self.data = self.model.createData()
         self.tool_offset_in_flange = np.asarray(tool_offset_in_flange, dtype=float)
         # link lengths of the URDF (upper arm, forearm, wrist 2) for the closed-form |det J|
@@ -98,6 +113,63 @@ class UR10Model:
             lower_rad=np.asarray(self.model.lowerPositionLimit, dtype=float).copy(),
             upper_rad=np.asarray(self.model.upperPositionLimit, dtype=float).copy(),
         )
+
+    def _add_control_points(
+        self, tool0_frame: pin.Frame, tool0: int, tcp_offset: pin.SE3
+    ) -> tuple[tuple[str, int, int, float], ...]:
+        """Add two OP frames per link capsule; (name, start frame, end frame, radius m)."""
+        m = self.model
+        links = []
+        for name, joint, start, end, radius in ARM_LINKS:
+            jid = m.getJointId(joint)
+            ids = [
+                m.addFrame(
+                    pin.Frame(
+                        f"cp_{name}_{tag}",
+                        jid,
+                        0,
+                        pin.SE3(np.eye(3), np.asarray(x, dtype=float)),
+                        pin.FrameType.OP_FRAME,
+                    )
+                )
+                for tag, x in (("a", start), ("b", end))
+            ]
+            links.append((name, ids[0], ids[1], radius))
+        links.append(("tool", tool0, self.tcp_frame, 0.0))
+        #: both end frames of every link, and which joint columns move each (joints 1..6)
+        self._frame_ids = [fid for _, fa, fb, _ in links for fid in (fa, fb)]
+        moved = [int(m.frames[f].parentJoint) for f in self._frame_ids]
+        self._column_mask = np.array([[np.arange(6) < k] for k in moved], dtype=float)
+        return tuple(links)
+
+    @property
+    def control_link_names(self) -> tuple[str, ...]:
+        return tuple(name for name, _, _, _ in self._control_points)
+
+    def point_jacobians(
+        self, q: np.ndarray, tool_radius_m: float = 0.0
+    ) -> tuple[PointJacobian, ...]:
+        """Every link capsule: the positions (m) and 3x6 linear Jacobians (m/rad) of both
+        ends, base frame (pinocchio LOCAL_WORLD_ALIGNED at the point, rotated into
+        ``base``). The tool gets ``tool_radius_m``."""
+        m, d = self.model, self.data
+        jac = pin.computeJointJacobians(m, d, q)  # 6 x 6, WORLD: twists at the world origin
+        pin.updateFramePlacements(m, d)
+        placements = d.oMf
+        pos = np.array([placements[f].translation for f in self._frame_ids])  # (n, 3)
+        # v_p = v_0 + omega x p, so J_p = J_v - [p]x J_w for the joints that move the frame
+        skew = np.zeros((len(pos), 3, 3))
+        skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -pos[:, 2], pos[:, 1], -pos[:, 0]
+        skew[:, 1, 0], skew[:, 2, 0], skew[:, 2, 1] = pos[:, 2], -pos[:, 1], pos[:, 0]
+        j_all = (jac[:3] - skew @ jac[3:]) * self._column_mask  # (n, 3, 6)
+        j_all = self._r_bw @ j_all
+        p_all = (pos - self._t_wb) @ self._r_bw.T
+        out = []
+        for k, (name, _, _, radius) in enumerate(self._control_points):
+            a, b = 2 * k, 2 * k + 1
+            r = radius if radius > 0.0 else tool_radius_m
+            out.append(PointJacobian(name, p_all[a], j_all[a], r, p_all[b], j_all[b]))
+        return tuple(out)
 
     # -- frames -----------------------------------------------------------------------
     def world_to_base(self, p_world: np.ndarray) -> np.ndarray:

@@ -15,8 +15,10 @@ import time
 
 import numpy as np
 
-from cobotgear_cli.controller import ControlState, Mode, RobotState
+from cobotgear_cli.controller import Mode
 from cobotgear_cli.controller.registry import make_controller
+from cobotgear_cli.sim.contacts import ContactMonitor
+from cobotgear_cli.sim.control_state import control_state, wants_point_jacobians
 from cobotgear_cli.sim.free_drive import Admittance
 from cobotgear_cli.sim.human import SegmentMotion, StaticHand
 from cobotgear_cli.sim.outcome import (
@@ -28,7 +30,7 @@ from cobotgear_cli.sim.outcome import (
     SimOptions,
     TaskProgress,
 )
-from cobotgear_cli.sim.points import TrackedPoints
+from cobotgear_cli.sim.points import tracked_points_for
 from cobotgear_cli.sim.push import human_push
 from cobotgear_cli.sim.scene import Scene
 from cobotgear_cli.sim.setup import (
@@ -70,20 +72,17 @@ class _Episode:
         self.hand = hand
         self.tracker = opts.tracker if opts.tracker is not None else run_tracker(cfg)
         self.tracker.reset(spec.seed)
-        self.points = TrackedPoints(
-            cfg.human.tracked_points, hand, lambda: run_tracker(cfg), spec.seed
-        )
+        self.points = tracked_points_for(cfg, hand, spec.seed)
         self.push = opts.push if opts.push is not None else human_push(cfg.human)
         q0, self.rot_goal = start_configuration(self.model, cfg)
         self.controller = make_controller(cfg.controller, self.model.limits)
         self.controller.reset()
-        self.admittance = Admittance(
-            cfg.sim.free_drive_mass_kg,
-            cfg.sim.free_drive_damping_nspm,
-            self.model.limits.speed_radps,
-        )
+        self.point_jacobians = wants_point_jacobians(self.controller)
+        sim, limits = self.sim, self.model.limits.speed_radps
+        self.admittance = Admittance(sim.free_drive_mass_kg, sim.free_drive_damping_nspm, limits)
         self.push_impulse_ns = 0.0
         self._reset_world(q0)
+        self.contacts = ContactMonitor(self.world, self.model, cfg)
         self._init_task(opts.human_present)
         self.trace = TraceRecorder(self.points.columns)
         self.tick_modes: list[str] = []
@@ -172,7 +171,7 @@ class _Episode:
                 self._free_drive_step(t, dt)
             self.world.step()
             if self.check_contacts:
-                self._count_contact()
+                self._count_contact(t + dt, step)
             if need_trace:
                 self._count_scene_contact()
             step += 1
@@ -199,10 +198,16 @@ class _Episode:
         """One control tick: measure the hand, advance the goal, run the controller."""
         est = self.tracker.measure(t, self.hand)
         self.meas = est.position_in_base
-        robot = RobotState.from_kinematics(self.q, self.dq, self.kin)
-        self._advance_goal(t, robot.tcp_velocity_in_base)
-        tracked = self.points.measure(t, est)
-        state = ControlState(t, robot, est, self.goal, self.rot_goal, self.goal_vel, tracked)
+        v_tcp = self.kin.jacobian_in_base[:3] @ self.dq
+        self._advance_goal(t, v_tcp)
+        goal = (self.goal, self.rot_goal, self.goal_vel)
+        model, pts = (self.model if self.point_jacobians else None), self.points.measure(t, est)
+        radius = self.cfg.robot.tool_radius_m
+        kin = self.kin
+        state = control_state(
+            t, self.q, self.dq, kin, est, goal, model=model, tool_radius_m=radius, human_points=pts
+        )
+        robot = state.robot
         out = self.controller.step(state)
         self.mode, self.v_cmd, self.weight = out.mode, out.v_cmd_in_base, out.blend_weight
         self.tick_modes.append(out.mode.value)
@@ -252,12 +257,14 @@ class _Episode:
         clearance = self.world.clearance_m()
         self.check_contacts = clearance < self.margin
         contact = self.check_contacts and self.world.hand_in_contact()
+        v_tcp = self.kin.jacobian_in_base[:3] @ self.dq
+        self.contacts.ssm_sample(t, self.kin.tcp_in_base, v_tcp, self.world.free_drive, clearance)
         self.trace.record(
             t,
             self.mode.value,
             self.q,
             self.dq,
-            self.kin.jacobian_in_base[:3] @ self.dq,
+            v_tcp,
             self.kin.tcp_in_base,
             self.goal,
             self.true_hand,
@@ -276,8 +283,8 @@ class _Episode:
         dq = self.admittance.step(force, self.kin.jacobian_in_base, self.q, dt)
         self.world.free_drive_velocity(dq)
 
-    def _count_contact(self) -> None:
-        touching = self.world.hand_in_contact()
+    def _count_contact(self, t: float, step: int) -> None:
+        touching = self.contacts.step(t, step, self.world.free_drive)
         if touching:
             self.contact_steps += 1
             if not self.in_contact:
@@ -306,11 +313,7 @@ class _Episode:
             self.renderer.close()
         placed: tuple[int | None, int | None] = (None, None)
         if self.scene is not None:
-            objs = self.cfg.scene.objects
-            placed = (
-                sum(self.scene.in_box(o.name, "robot") for o in objs if o.owner == "robot"),
-                sum(self.scene.in_box(o.name, "human") for o in objs if o.owner == "human"),
-            )
+            placed = self.scene.placed()
             self.scene.remove()
         q, _ = self.world.joint_state()
         final_err = float(np.linalg.norm(self.model.kinematics(q).tcp_in_base - self.goals[-1]))
@@ -339,4 +342,6 @@ class _Episode:
             media=Media(tuple(self.frames), self.snap),
             tcp_offset=tuple(self.cfg.robot.tool_offset),
             faults_injected=getattr(self.tracker, "injected_ticks", 0),
+            contact_events=self.contacts.finish(),
+            ssm_violation_s=round(self.contacts.ssm_violation_s, 9),
         )

@@ -142,6 +142,14 @@ class Scene:
             physicsClientId=self.world.client,
         )
 
+    def placed(self) -> tuple[int, int]:
+        """How many of the robot's and of the person's objects are in their own box."""
+        objs = self.cfg.objects
+        return (
+            sum(self.in_box(o.name, "robot") for o in objs if o.owner == "robot"),
+            sum(self.in_box(o.name, "human") for o in objs if o.owner == "human"),
+        )
+
     def in_box(self, name: str, owner: str) -> bool:
         centre = np.array(self.cfg.robot_box if owner == "robot" else self.cfg.human_box)
         p = self.position(name)

@@ -49,11 +49,15 @@ class Episode:
     seed: int
     values: tuple[tuple[str, Any], ...]
     worst_case: bool
+    #: a grid cell's fixed overrides (``cobotgear evaluate --grid``), applied after the
+    #: episode's draws; empty for a plain evaluation
+    cell: tuple[tuple[str, Any], ...] = ()
+    #: the episode's kind (``study/crossing.py``), or "legacy"
     kind: str = "legacy"
 
     def overrides(self) -> dict[str, Any]:
-        """The episode's overrides plus its controller, as dotted key -> value."""
-        return {**dict(self.values), "controller.kind": self.controller}
+        """The episode's overrides, then its grid cell's, plus its controller."""
+        return {**dict(self.values), **dict(self.cell), "controller.kind": self.controller}
 
 
 def check_distribution(distribution: str) -> None:
@@ -116,13 +120,15 @@ def episode_jobs(
     episodes: int,
     controllers: tuple[str, ...],
     seed: int,
+    cell: tuple[tuple[str, Any], ...] = (),
     distribution: str = DEFAULT_DISTRIBUTION,
 ) -> list[Episode]:
-    """Every (episode, controller) job, in (episode, controller) order."""
+    """Every (episode, controller) job, in (episode, controller) order; ``cell`` (a grid
+    cell's overrides) is the same for all of them, so the episodes stay paired across cells."""
     jobs = []
     for i in range(episodes):
         es = episode_seed(seed, i)
         values, worst, kind = episode_values(task, es, distribution)
         for c in controllers:
-            jobs.append(Episode(task, i, c, es, values, worst, kind))
+            jobs.append(Episode(task, i, c, es, values, worst, cell, kind))
     return jobs

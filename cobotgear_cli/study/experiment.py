@@ -15,6 +15,8 @@ from cobotgear_cli.config import load_config
 from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.report.figures import draw_all
 from cobotgear_cli.study.geometry import write_geometry
+from cobotgear_cli.study.lock import output_lock
+from cobotgear_cli.study.outdir import check_owner
 from cobotgear_cli.study.runs import ExperimentResult, Plan, execute, finished_rows, plan
 
 
@@ -57,6 +59,13 @@ def plan_request(req: ExperimentRequest) -> Plan:
     )
 
 
+def preflight(p: Plan) -> None:
+    """Refuse at once, before any simulation, a folder that another command is writing
+    into (OutputBusy) or that holds another command's results (OutputConflict)."""
+    with output_lock(p.out_dir):
+        check_owner(p.out_dir, p.experiment, p.sweep)
+
+
 def runs_to_do(p: Plan, resume: bool) -> int:
     """How many runs of ``p`` will be simulated."""
     return len(p.runs) - (len(finished_rows(p)) if resume else 0)
@@ -68,9 +77,16 @@ def run_experiment(
     resume: bool = False,
     on_done: Callable[[RunSummary], None] | None = None,
 ) -> ExperimentRun:
-    """Execute the plan and draw its figures from the CSVs just written."""
-    result = execute(p, workers=workers, on_done=on_done, resume=resume)
-    geometry = None
-    if p.runs and p.runs[0].config.experiment.checks == "geometry":
-        geometry = write_geometry(p, result.summary)
-    return ExperimentRun(result, tuple(draw_all(p.out_dir)), geometry)
+    """Execute the plan and draw its figures from the CSVs just written (under the
+    folder's lock, so that figures it no longer draws are moved aside); a geometry suite
+    (``experiment.checks = "geometry"``) also writes its verdicts before the figures."""
+    tables: list[pd.DataFrame] = []
+    suite = bool(p.runs) and p.runs[0].config.experiment.checks == "geometry"
+
+    def draw(out: Path) -> list[Path]:
+        if suite:
+            tables.append(write_geometry(p, pd.read_csv(out / "summary.csv")))
+        return draw_all(out)
+
+    result = execute(p, workers=workers, on_done=on_done, resume=resume, draw=draw)
+    return ExperimentRun(result, result.figures, tables[0] if tables else None)

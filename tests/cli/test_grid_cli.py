@@ -1,0 +1,102 @@
+"""``cobotgear evaluate --grid`` as a user runs it: a tiny grid end to end, and refusals."""
+
+import json
+
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from cobotgear_cli.cli import app
+
+runner = CliRunner()
+GRID = ["--task", "triangle", "--episodes", "2", "--controllers", "none,cobotgear"]
+
+
+def test_tiny_grid_end_to_end_and_resume(tmp_path):
+    out = tmp_path / "g"
+    args = ["evaluate", *GRID, "--workers", "1", "--out", str(out)]
+    r = runner.invoke(app, [*args, "--grid", "controller.d_at=0.15,0.3"])
+    assert r.exit_code == 0, r.output
+    assert "Recommended settings" in r.output
+    assert "8 episode runs in 2 cells" in r.output  # 2 cells x 2 controllers x 2 episodes
+    grid = pd.read_csv(out / "grid.csv")
+    cells = sorted(p.name for p in (out / "cells").iterdir())
+    assert cells == ["c0_d_at=0.15", "c1_d_at=0.3"]
+    cmp = pd.read_csv(out / "cells" / cells[0] / "comparison.csv")
+    assert list(grid.columns) == [
+        "cell",
+        "controller.d_at",
+        *cmp.columns,
+        "eligible",
+        "pareto_front",
+    ]
+    assert len(grid) == 4 and grid["controller.d_at"].tolist() == [0.15, 0.15, 0.3, 0.3]
+    ev = [pd.read_csv(out / "cells" / c / "evaluation.csv") for c in cells]
+    assert all(len(e) == 4 for e in ev)
+    assert ev[0]["seed"].tolist() == ev[1]["seed"].tolist()  # the cells are paired
+    meta = json.loads((out / "cells" / cells[1] / "evaluation.json").read_text())
+    assert meta["cell"] == {"controller.d_at": 0.3}
+    # the override reaches the simulation: `none` ignores d_AT (same rows in both cells),
+    # cobotgear's avoidance zone grows with it, so it spends at least as long avoiding
+    cols = ["collisions", "min_clearance_m", "task_time_s", "path_length_m"]
+    none = [e[e["controller"] == "none"][cols].reset_index(drop=True) for e in ev]
+    pd.testing.assert_frame_equal(none[0], none[1])
+    avoid = [
+        (e[e["controller"] == "cobotgear"][["time_avoid_type1_s", "time_avoid_type2_s"]])
+        .sum()
+        .sum()
+        for e in ev
+    ]
+    assert avoid[1] > avoid[0]
+    for ext in ("png", "pdf"):
+        assert (out / "figures" / f"pareto.{ext}").stat().st_size > 1000
+    png = (out / "figures" / "pareto.png").read_bytes()
+    (out / "figures" / "pareto.png").unlink()
+    r = runner.invoke(app, ["figures", str(out)])
+    assert r.exit_code == 0, r.output
+    assert (out / "figures" / "pareto.png").read_bytes() == png  # redrawn from grid.csv alone
+    meta = (out / "grid.json").read_text()
+    (out / "grid.json").write_text("{")
+    r = runner.invoke(app, ["figures", str(out)])
+    assert r.exit_code == 2 and "grid.json: not a grid description" in r.output
+    (out / "grid.json").write_text(meta)
+    rec = (out / "recommendation.md").read_text()
+    assert rec.count("- **") == int(grid["pareto_front"].sum()) >= 1
+    # interrupted: one row left in the first cell, nothing in the second; resume on two
+    # workers gives the same files (the batch keeps each cell's rows in order)
+    before = {p: p.read_bytes() for p in [out / "grid.csv", *(out / "cells").glob("*/*.csv")]}
+    first = out / "cells" / cells[0] / "evaluation.csv"
+    pd.read_csv(first).iloc[:1].to_csv(first, index=False)
+    (out / "cells" / cells[1] / "evaluation.csv").unlink()
+    resume = ["--resume", "--workers", "2", "--grid", "controller.d_at=0.15,0.3"]
+    r = runner.invoke(app, [*args[:-4], "--out", str(out), *resume])
+    assert r.exit_code == 0, r.output
+    assert {p: p.read_bytes() for p in before} == before
+
+
+@pytest.mark.parametrize(
+    "grid,needle",
+    [
+        (["controller.d_att=0.15,0.3"], "did you mean 'controller.d_at'"),
+        (["controller.d_at="], "--grid controller.d_at: empty value"),
+        (["controller.d_at=0.15,abc"], "controller.d_at"),
+        (["controller.d_at=0.15,[0.2"], "not a TOML value"),
+        (
+            [
+                f"controller.{k}={','.join(str(0.2 + i / 1000) for i in range(22))}"
+                for k in ("d_at", "d_dct", "v_max")
+            ],
+            "22 x 22 x 22 = 10648 cells, more than the 10000 allowed",
+        ),
+    ],
+)
+def test_bad_grid_exit_2_one_line_nothing_written(tmp_path, grid, needle):
+    out = tmp_path / "bad"
+    args = ["evaluate", *GRID, "--out", str(out)]
+    for item in grid:
+        args += ["--grid", item]
+    r = runner.invoke(app, args)
+    assert r.exit_code == 2, r.output
+    assert needle in r.output and "Traceback" not in r.output
+    assert len([ln for ln in r.output.strip().splitlines() if ln.strip()]) == 1
+    assert not out.exists()
