@@ -13,6 +13,7 @@ from typing import Any
 import pandas as pd
 
 from cobotgear_cli import __version__
+from cobotgear_cli.precision import CSV_DECIMALS, csv_text
 
 _PACKAGES = (
     "pybullet",
@@ -39,6 +40,11 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
             fh.write(data)
         os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the usual mode
         os.replace(tmp, path)
+    except OSError as exc:  # a full disk, a file too large: name the file it was for
+        Path(tmp).unlink(missing_ok=True)
+        if exc.filename is None:
+            raise OSError(exc.errno, exc.strerror, str(path)) from None
+        raise
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -48,8 +54,9 @@ def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
 
 
-def atomic_write_csv(path: Path, df: pd.DataFrame) -> None:
-    atomic_write_text(path, df.to_csv(index=False, lineterminator="\n"))
+def atomic_write_csv(path: Path, df: pd.DataFrame, decimals: int | None = CSV_DECIMALS) -> None:
+    """A CSV at the tool's one precision (``precision.py``)."""
+    atomic_write_text(path, csv_text(df, decimals))
 
 
 def package_versions() -> dict[str, str]:
@@ -62,9 +69,15 @@ def package_versions() -> dict[str, str]:
     return out
 
 
-def git_commit() -> str | None:
-    """The commit of the checkout the package runs from, when there is one."""
-    root = Path(__file__).resolve().parent.parent
+#: What "dirty" means: a tracked file differs, other than the outputs that ``make
+#: reproduce-figures`` rewrites itself (``results/`` and the claims block of README.md).
+_SOURCE = (".", ":(exclude)results", ":(exclude)README.md")
+
+
+def git_commit(root: Path | None = None) -> str | None:
+    """The commit of the checkout the package runs from (or of ``root``), with ``-dirty``
+    when a tracked file other than ``results/`` and README.md differs from it."""
+    root = root or Path(__file__).resolve().parent.parent
     try:
         res = subprocess.run(
             ["git", "-C", str(root), "rev-parse", "HEAD"],
@@ -79,7 +92,17 @@ def git_commit() -> str | None:
     if res.returncode != 0 or not commit:
         return None
     dirty = subprocess.run(
-        ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+        [
+            "git",
+            "--no-optional-locks",
+            "-C",
+            str(root),
+            "status",
+            "--porcelain",
+            "--untracked-files=no",
+            "--",
+            *_SOURCE,
+        ],
         capture_output=True,
         text=True,
         timeout=5,

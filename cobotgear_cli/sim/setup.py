@@ -18,12 +18,12 @@ from cobotgear_cli.sim.human import (
     HandMotion,
     SegmentMotion,
     StaticHand,
-    load_replay,
     random_reaches,
     reach_segments,
 )
 from cobotgear_cli.sim.mocap import MocapMotion
 from cobotgear_cli.sim.pose import BodyOffsets
+from cobotgear_cli.sim.replay import load_replay
 from cobotgear_cli.sim.tracker import Tracker, make_tracker
 from cobotgear_cli.sim.world import World, WorldSpec
 from cobotgear_cli.tasks.goals import GOALS_KEY, task_plan
@@ -100,7 +100,9 @@ def human_motion(cfg: ExperimentConfig, scenario: Placement, seed: int) -> HandM
     if h.motion == "static":
         return StaticHand(scenario.position, h.elbow_offset, offsets)
     if h.motion == "replay":
-        return load_replay(Path(h.replay_csv or ""), h.elbow_offset, offsets)
+        return load_replay(
+            Path(h.replay_csv or ""), h.elbow_offset, offsets, max_mb=h.replay_max_mb
+        )
     if h.motion == "mocap":
         return MocapMotion(h.mocap, -cfg.robot.pedestal_height_m)
     if h.motion == "reaches":

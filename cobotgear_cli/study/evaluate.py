@@ -30,7 +30,7 @@ from cobotgear_cli.study.episodes import (
     check_distribution,
     episode_jobs,
 )
-from cobotgear_cli.study.executor import run_ordered
+from cobotgear_cli.study.executor import check_scheduler, run_ordered
 from cobotgear_cli.study.identity import config_hash
 from cobotgear_cli.study.lock import output_lock
 from cobotgear_cli.study.manifest import write_manifest
@@ -212,6 +212,8 @@ def evaluate_cells(
     distribution plans them against the task file's nominal path, not the cell's)."""
     check_request(task, episodes, controllers)
     check_distribution(distribution)
+    if scheduler:
+        check_scheduler(scheduler)
     for _out, cell in cells:  # validate the episode configs before locking or writing
         first = episode_jobs(task, episodes, controllers, seed, cell, distribution)
         for job in first[: len(controllers)]:
