@@ -82,11 +82,21 @@ def evaluate(
             "product); writes grid.csv, figures/pareto.png, recommendation.md",
         ),
     ] = None,
+    distribution: Annotated[
+        str,
+        typer.Option(
+            "--distribution",
+            help="episode distribution: crossing (default; reaches, walks and clips that "
+            "cross the robot) or legacy (the first evaluation's random reaches)",
+        ),
+    ] = "crossing",
 ) -> None:
     """Randomized, paired episodes per controller: collision rates, clearance, overhead."""
+    from cobotgear_cli.study.episodes import check_distribution
     from cobotgear_cli.study.evaluate import evaluate as run_evaluation
     from cobotgear_cli.study.grid import check_grid, parse_grid, run_grid
 
+    check_distribution(distribution)  # before the progress bar: one line on bad input
     names = tuple(c.strip() for c in controllers.split(",") if c.strip())
     cells = parse_grid(grid) if grid else None
     if cells:
@@ -98,6 +108,7 @@ def evaluate(
     with progress("episodes", total) as bar:
         kwargs = dict(task=task, episodes=episodes, controllers=names, out=out, seed=seed)
         kwargs |= dict(workers=workers, scheduler=scheduler, resume=resume, progress=bar.update)
+        kwargs |= dict(distribution=distribution)
         df = run_grid(grid=cells, **kwargs) if cells else run_evaluation(**kwargs)
     wall = time.perf_counter() - t0
     typer.echo((out / ("recommendation.md" if cells else "comparison.md")).read_text())

@@ -24,11 +24,17 @@ from cobotgear_cli.controller.registry import CONTROLLER_NAMES
 from cobotgear_cli.errors import ConfigError, Interrupted
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_json
 from cobotgear_cli.sim.setup import human_motion
-from cobotgear_cli.study.episodes import Episode, episode_jobs
+from cobotgear_cli.study.episodes import (
+    DEFAULT_DISTRIBUTION,
+    Episode,
+    check_distribution,
+    episode_jobs,
+)
 from cobotgear_cli.study.executor import check_scheduler, run_ordered
 from cobotgear_cli.study.identity import config_hash
 from cobotgear_cli.study.lock import output_lock
 from cobotgear_cli.study.manifest import write_manifest
+from cobotgear_cli.study.nominal import nominal_task_time
 from cobotgear_cli.study.outdir import check_owner, move_stale, stale_dest, stale_figures
 from cobotgear_cli.study.resume import EVAL_MANIFEST, finished_episode_rows
 from cobotgear_cli.study.road import RunSpec, simulate_baseline, simulate_run
@@ -54,6 +60,7 @@ EVAL_COLUMNS = [
     "protective_stops",
     *[f"time_{m}_s" for m in MODES],
     "worst_case",
+    "episode_kind",
     "config_hash",
 ]
 
@@ -99,6 +106,7 @@ def run_episode(ep: Episode) -> dict[str, object]:
     for m in MODES:
         row[f"time_{m}_s"] = round(float(modes.get(m, 0)) * period, 6)
     row["worst_case"] = ep.worst_case
+    row["episode_kind"] = ep.kind
     row["config_hash"] = spec.config_hash
     return row
 
@@ -161,15 +169,27 @@ def evaluate(
     progress: Callable[[int], None] | None = None,
     report: bool = True,
     cell: tuple[tuple[str, Any], ...] = (),
+    distribution: str = DEFAULT_DISTRIBUTION,
 ) -> pd.DataFrame:
-    """Run the paired episodes and write evaluation.csv, comparison.csv/.md and (with
-    ``report``) the figures under ``out``; returns the evaluation table, whose
+    """Run the paired episodes of ``distribution`` (study/episodes.py) and write
+    evaluation.csv, comparison.csv/.md and (with ``report``) the figures under ``out``;
+    returns the evaluation table, whose
     ``attrs["kept"]`` counts the rows ``resume`` kept (same ``config_hash``, file matching
     ``evaluation.manifest.json``). ``cell`` (dotted key -> value pairs, one cell of
     ``--grid``) overrides every episode's config. Holds ``out``'s lock throughout."""
     batch = [(out, cell)]
     return evaluate_cells(
-        task, episodes, controllers, batch, seed, workers, scheduler, resume, progress, report
+        task,
+        episodes,
+        controllers,
+        batch,
+        seed,
+        workers,
+        scheduler,
+        resume,
+        progress,
+        report,
+        distribution,
     )[0]
 
 
@@ -184,15 +204,19 @@ def evaluate_cells(
     resume: bool = False,
     progress: Callable[[int], None] | None = None,
     report: bool = True,
+    distribution: str = DEFAULT_DISTRIBUTION,
 ) -> list[pd.DataFrame]:
     """:func:`evaluate` for several cells (``--grid``) in one batch of jobs, so that the
     workers stay busy across cells; one evaluation table per cell, in order. Every cell's
-    folder is locked for the whole batch."""
+    folder is locked for the whole batch. Every cell faces the same humans (the crossing
+    distribution plans them against the task file's nominal path, not the cell's)."""
     check_request(task, episodes, controllers)
+    check_distribution(distribution)
     if scheduler:
         check_scheduler(scheduler)
     for _out, cell in cells:  # validate the episode configs before locking or writing
-        for job in episode_jobs(task, episodes, controllers, seed, cell)[: len(controllers)]:
+        first = episode_jobs(task, episodes, controllers, seed, cell, distribution)
+        for job in first[: len(controllers)]:
             cfg = _episode_config(job)
             human_motion(cfg, cfg.human.scenarios()[0], job.seed)
     with ExitStack() as stack:
@@ -200,7 +224,17 @@ def evaluate_cells(
             stack.enter_context(output_lock(out))
             check_owner(out, None)
         return _evaluate_locked(
-            task, episodes, controllers, cells, seed, workers, scheduler, resume, progress, report
+            task,
+            episodes,
+            controllers,
+            cells,
+            seed,
+            workers,
+            scheduler,
+            resume,
+            progress,
+            report,
+            distribution,
         )
 
 
@@ -215,16 +249,22 @@ def _evaluate_locked(
     resume: bool,
     progress: Callable[[int], None] | None,
     report: bool,
+    distribution: str,
 ) -> list[pd.DataFrame]:
     runs: list[_CellRows] = []
     items: list[Episode | tuple[str, tuple]] = []
     owner: list[int] = []
     for k, (out, cell) in enumerate(cells):
-        jobs = episode_jobs(task, episodes, controllers, seed, cell)
+        jobs = episode_jobs(task, episodes, controllers, seed, cell, distribution)
         runs.append(_CellRows(out, jobs, resume))
-        # the baseline is one more job, first, so that it overlaps the episodes
-        items += [(task, cell), *runs[-1].todo]
-        owner += [k] * (1 + len(runs[-1].todo))
+        # the baseline is one more job, first, so that it overlaps the episodes; without a
+        # cell, the crossing distribution's nominal run is that baseline, simulated already
+        known = distribution != "legacy" and not cell
+        if known:
+            runs[-1].base = nominal_task_time(task)
+        head: list[Episode | tuple[str, tuple]] = [] if known else [(task, cell)]
+        items += [*head, *runs[-1].todo]
+        owner += [k] * (len(head) + len(runs[-1].todo))
     try:
         for i, (item, row) in enumerate(run_ordered(_job, items, workers, scheduler)):
             run = runs[owner[i]]
@@ -245,7 +285,8 @@ def _evaluate_locked(
     for run, (out, cell) in zip(runs, cells, strict=True):
         df = run.frame()
         df["overhead_s"] = df["task_time_s"].astype(float) - run.base
-        meta = {"cell": dict(cell)} if cell else {}
+        meta: dict[str, Any] = {"distribution": distribution}
+        meta |= {"cell": dict(cell)} if cell else {}
         _write_tables(out, df, task, episodes, controllers, seed, run.base, report, meta)
         df.attrs["kept"] = run.kept
         frames.append(df)

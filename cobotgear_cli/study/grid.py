@@ -34,6 +34,7 @@ from cobotgear_cli.config import ExperimentConfig, load_config
 from cobotgear_cli.config.loading import parse_set, with_values
 from cobotgear_cli.errors import ConfigError, Interrupted
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_json
+from cobotgear_cli.study.episodes import DEFAULT_DISTRIBUTION
 from cobotgear_cli.study.evaluate import check_request, evaluate_cells
 
 #: The largest grid accepted (cells, before the controllers and episodes multiply it).
@@ -194,9 +195,11 @@ def run_grid(
     scheduler: str | None = None,
     resume: bool = False,
     progress: Callable[[int], None] | None = None,
+    distribution: str = DEFAULT_DISTRIBUTION,
 ) -> pd.DataFrame:
-    """Evaluate every cell (paired episodes, every controller) and write the grid table,
-    the Pareto figure and the recommendation; returns the grid table."""
+    """Evaluate every cell (paired episodes of ``distribution``, every controller) and
+    write the grid table, the Pareto figure and the recommendation; returns the grid
+    table."""
     from cobotgear_cli.report.pareto import draw_pareto, recommendation_markdown
 
     check_grid(task, episodes, controllers, grid)
@@ -204,7 +207,17 @@ def run_grid(
     batch = [(out / "cells" / c.cell_id, c.values) for c in cells]
     try:
         frames = evaluate_cells(
-            task, episodes, controllers, batch, seed, workers, scheduler, resume, progress, False
+            task,
+            episodes,
+            controllers,
+            batch,
+            seed,
+            workers,
+            scheduler,
+            resume,
+            progress,
+            False,
+            distribution=distribution,
         )
     except Interrupted as exc:
         raise Interrupted(
@@ -226,6 +239,7 @@ def run_grid(
             "episodes": episodes,
             "controllers": list(controllers),
             "seed": seed,
+            "distribution": distribution,
             "grid": {k: list(v) for k, v in zip(grid.keys, grid.values, strict=True)},
             "rate": rate_columns(table.columns).rate,
         },
