@@ -84,3 +84,26 @@ def test_the_tour_writes_outside_the_repository_and_uses_shipped_files():
     assert any("replay-example.csv" in c for c in tour)
     readme = (ROOT / "README.md").read_text()
     assert "source .venv/bin/activate" in readme and ".venv/bin/cobotgear" in readme
+
+
+def test_tracked_results_files_hold_no_commit():
+    """The tracked files of results/ must not change with each commit, or a fresh clone's
+    ``make reproduce-figures`` would leave the checkout dirty."""
+    tracked = subprocess.run(
+        ["git", "-C", str(ROOT), "ls-files", "results"], capture_output=True, text=True
+    ).stdout.split()
+    assert tracked, "results/ is tracked"
+    head = subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True
+    ).stdout.strip()
+    # no tracked results file names a commit of this repository (the HEAD one or its parent)
+    parent = subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "HEAD~1"], capture_output=True, text=True
+    ).stdout.strip()
+    for name in tracked:
+        path = ROOT / name
+        if path.suffix in {".json", ".csv", ".md"} and path.is_file():
+            text = path.read_text(encoding="utf-8", errors="replace")
+            assert "git_commit" not in text, name
+            for sha in (head, parent):
+                assert not sha or sha not in text, name

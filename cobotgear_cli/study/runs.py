@@ -22,7 +22,7 @@ import pandas as pd
 from cobotgear_cli.analysis.metrics import RunSummary
 from cobotgear_cli.config import SWEEP_KEYS, ExperimentConfig, Placement, with_value, with_values
 from cobotgear_cli.errors import ConfigError, Interrupted
-from cobotgear_cli.outputs import git_commit, package_versions, write_json
+from cobotgear_cli.outputs import package_versions, write_json
 from cobotgear_cli.sim.setup import (
     check_goal_clear,
     check_start_clear,
@@ -269,7 +269,9 @@ def _execute_locked(
 
 
 def _write_experiment_json(p: Plan) -> None:
-    """``experiment.json``: which command the folder belongs to, and its runs."""
+    """``experiment.json``: which command the folder belongs to, and its runs. It is
+    tracked in the repository's ``results/``, so it holds no commit (that would change it
+    with every commit; each run's meta.json records the commit)."""
     write_json(
         p.out_dir / "experiment.json",
         {
@@ -278,6 +280,5 @@ def _write_experiment_json(p: Plan) -> None:
             "runs": [s.run_id for s in p.runs],
             "config_hashes": [s.config_hash for s in p.runs],
             "versions": package_versions(),
-            "git_commit": git_commit(),
         },
     )
