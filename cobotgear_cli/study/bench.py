@@ -9,6 +9,9 @@
 
 from __future__ import annotations
 
+import multiprocessing
+import os
+import resource
 import statistics
 import tempfile
 import time
@@ -21,6 +24,8 @@ import pinocchio as pin
 CONTROLLER_RATIO_BUDGET = 3.0
 LOOP_RATIO_BUDGET = 1.5
 SWEEPS_BUDGET_S = 15.0
+#: Below this CPU share the 2-worker runs did not have the cores: no verdict on the speedup.
+BUSY_CPU_SHARE = 0.85
 
 
 @dataclass(frozen=True, slots=True)
@@ -38,6 +43,10 @@ class BenchResult:
     episodes_per_s_1: float
     episodes_per_s_2: float
     parallel_speedup: float
+    parallel_cpu_share: float = float("nan")
+
+    def _speedup_verdict(self) -> str:
+        return speedup_verdict(self.parallel_speedup, self.parallel_cpu_share)
 
     def as_dict(self) -> dict[str, float]:
         return {k: round(v, 3) for k, v in asdict(self).items()}
@@ -63,10 +72,18 @@ class BenchResult:
                 f"evaluate, 1 worker {self.episodes_per_s_1:8.2f} episodes/s (triangle)",
                 f"evaluate, 2 workers{self.episodes_per_s_2:8.2f} episodes/s",
                 f"parallel speedup   {self.parallel_speedup:8.2f}x  (at least 1.7x wanted) "
-                + ("ok" if self.parallel_speedup >= 1.7 else "BELOW"),
+                + self._speedup_verdict(),
+                f"CPU share          {self.parallel_cpu_share:8.2f}   (1 = the cores were ours)",
                 line("both sweeps", self.sweeps_wall_s, SWEEPS_BUDGET_S, " s"),
             ]
         )
+
+
+def speedup_verdict(speedup: float, share: float) -> str:
+    """ok / BELOW, or no verdict when the runs did not get the cores (``share``)."""
+    if not share >= BUSY_CPU_SHARE:
+        return f"NOT MEASURED: the machine was busy (CPU share {share:.2f} < {BUSY_CPU_SHARE})"
+    return "ok" if speedup >= 1.7 else "BELOW"
 
 
 def _paired_ratio(a: list[float], b: list[float]) -> float:
@@ -187,24 +204,61 @@ def bench_sweeps() -> float:
     return time.perf_counter() - t0
 
 
-def bench_evaluation(episodes: int = 24) -> tuple[float, float]:
-    """Episodes per second of ``evaluate`` (triangle, cobotgear) with 1 and 2 workers."""
+@dataclass(frozen=True, slots=True)
+class EvaluationBench:
+    """``evaluate`` throughput with 1 and 2 workers, and how much CPU the runs got.
+
+    ``cpu_share`` is the CPU time of this process and its workers over the wall time times
+    the cores a run could use (1 or 2), the smaller of the two cases: near 1 when the
+    machine was ours, lower when other work took the cores. Then the speedup says more
+    about the machine than the tool, and the report gives no verdict on it."""
+
+    episodes_per_s_1: float
+    episodes_per_s_2: float
+    parallel_speedup: float
+    cpu_share: float
+
+
+def _cpu_s() -> float:
+    """CPU seconds of this process and of its workers that have ended (s)."""
+    me = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def _reap_workers(timeout_s: float = 10.0) -> None:
+    """Wait (up to ``timeout_s``) until the pool's worker processes have exited."""
+    end = time.perf_counter() + timeout_s
+    while multiprocessing.active_children() and time.perf_counter() < end:
+        time.sleep(0.02)
+
+
+def bench_evaluation(episodes: int = 12, pairs: int = 3) -> EvaluationBench:
+    """Episodes per second of ``evaluate`` (triangle, cobotgear) with 1 and 2 workers,
+    alternated ``pairs`` times; the speedup is the median of the pairs' ratios, so that a
+    burst of other load hits one pair, not the result."""
     from cobotgear_cli.study.evaluate import evaluate
 
-    rates = []
+    ratios, r1s, r2s = [], [], []
+    shares: dict[int, list[float]] = {1: [], 2: []}
+    cores = min(2, os.cpu_count() or 1)
     with tempfile.TemporaryDirectory() as tmp:
-        for workers in (1, 2):
-            t0 = time.perf_counter()
-            evaluate(
-                "triangle",
-                episodes,
-                ("cobotgear",),
-                Path(tmp) / str(workers),
-                seed=11,
-                workers=workers,
-            )
-            rates.append(episodes / (time.perf_counter() - t0))
-    return rates[0], rates[1]
+        for k in range(pairs):
+            rate = {}
+            for workers in (1, 2):
+                cpu0, t0 = _cpu_s(), time.perf_counter()
+                out = Path(tmp) / f"{k}-{workers}"
+                evaluate("triangle", episodes, ("cobotgear",), out, seed=11, workers=workers)
+                wall = time.perf_counter() - t0
+                rate[workers] = episodes / wall
+                _reap_workers()  # their CPU time counts once they are waited for
+                shares[workers].append((_cpu_s() - cpu0) / (wall * min(workers, cores)))
+            r1s.append(rate[1])
+            r2s.append(rate[2])
+            ratios.append(rate[2] / rate[1])
+    med = statistics.median
+    share = min(med(shares[1]), med(shares[2]))
+    return EvaluationBench(med(r1s), med(r2s), med(ratios), share)
 
 
 def run_bench(repeats: int = 2000) -> BenchResult:
@@ -212,7 +266,7 @@ def run_bench(repeats: int = 2000) -> BenchResult:
     loop_us, bare_us, loop_ratio = bench_loop()
     sweeps_s = bench_sweeps()
     loop_h, bare_h, loop_ratio_h = bench_loop("triangle", {"task.laps": 1})
-    eps1, eps2 = bench_evaluation()
+    ev = bench_evaluation()
     return BenchResult(
         controller_step_us=step_us,
         controller_floor_us=floor_us,
@@ -224,7 +278,8 @@ def run_bench(repeats: int = 2000) -> BenchResult:
         loop_step_human_us=loop_h,
         bare_step_human_us=bare_h,
         loop_ratio_human=loop_ratio_h,
-        episodes_per_s_1=eps1,
-        episodes_per_s_2=eps2,
-        parallel_speedup=eps2 / eps1,
+        episodes_per_s_1=ev.episodes_per_s_1,
+        episodes_per_s_2=ev.episodes_per_s_2,
+        parallel_speedup=ev.parallel_speedup,
+        parallel_cpu_share=ev.cpu_share,
     )
