@@ -88,6 +88,7 @@ class ContactMonitor:
         self._open: dict[tuple[int, int], _Open] = {}
         self._prev: _Observation | None = None
         self._ssm_prev: tuple[float, dict[int, np.ndarray]] | None = None
+        self._episode_guiding = False
         self._names = world.robot_link_names()
 
     # -- contact events ------------------------------------------------------------------
@@ -105,6 +106,8 @@ class ContactMonitor:
         gap = self._prev is None or self._prev.step != step - 1
         if gap:  # checking restarted: what was open has ended
             self._close_all()
+        if pairs and not self._open:  # a contact episode begins (the loop's collision count)
+            self._episode_guiding = free_drive
         q, _ = w.joint_state()
         now = _Observation(step, q, w.motor_velocity(), {b: _pose(c, b) for b in regions})
         pre = now if gap or self._prev is None else self._prev
@@ -137,7 +140,10 @@ class ContactMonitor:
         if ev is None:
             shown = "tool" if link == self.world.tool_link else name
             speed = float(np.linalg.norm(dyn.velocity_mps))
-            ev = _Open(t_s, t_s, shown, region, free_drive, speed)
+            # guiding: it began in free drive, or within a contact episode that did (so
+            # that every robot-moving contact lies in an episode counted as a collision)
+            guiding = free_drive or self._episode_guiding
+            ev = _Open(t_s, t_s, shown, region, guiding, speed)
             self._open[key] = ev
         ev.last_s = t_s
         energy = transferred_energy_j(

@@ -1,0 +1,17 @@
+"""Every robot-moving contact lies in a contact episode counted in ``collisions``.
+
+The case: crossing episode 15 of seed 0 (20 episodes), faced by cobotgear-velocity. The
+hand pushes the robot in free drive (a guiding contact); as free drive ends, another link
+starts touching while the first contact lasts. That was reported as a robot-moving
+contact in an episode with ``collisions = 0`` until a contact episode that began in free
+drive made all its pairs guiding."""
+
+from cobotgear_cli.study.episodes import episode_jobs
+from cobotgear_cli.study.evaluate import run_episode
+
+
+def test_moving_contacts_imply_a_collision():
+    jobs = episode_jobs("triangle", 20, ("cobotgear-velocity",), 0)
+    row = run_episode(next(j for j in jobs if j.episode == 15))
+    assert row["free_drive_entries"] >= 1  # the case still exercises a guiding contact
+    assert not (row["robot_moving_contacts"] > 0 and row["collisions"] == 0), row
