@@ -23,21 +23,17 @@ where the filter changed the command.
 
 from __future__ import annotations
 
-from typing import ClassVar
-
 import numpy as np
 import quadprog
 
 from cobotgear_cli.controller.arm import human_bodies
 from cobotgear_cli.controller.arm_law import nearest_contact
-from cobotgear_cli.controller.base import SafeController
-from cobotgear_cli.controller.human_speeds import HumanSpeeds
 from cobotgear_cli.controller.joint_mapping import limit_margin_scale
 from cobotgear_cli.controller.modes import Mode
 from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.params import ControllerParams
-from cobotgear_cli.controller.position import position_error, position_velocity
-from cobotgear_cli.controller.state import ControlState, JointLimits, PointJacobian
+from cobotgear_cli.controller.state import ControlState
+from cobotgear_cli.controller.tracked_nominal import TrackedNominalController, robot_points
 from cobotgear_cli.controller.vec3 import ZERO, Vec3, norm, sub
 
 
@@ -81,36 +77,18 @@ def filter_qp(
         return None
 
 
-class CbfController(SafeController):
+class CbfController(TrackedNominalController):
     """The position controller's command, filtered by velocity-damper barriers."""
-
-    needs_point_jacobians: ClassVar[bool] = True
-
-    def __init__(self, params: ControllerParams, limits: JointLimits, *, name: str | None = None):
-        self.speeds = HumanSpeeds(params)
-        super().__init__(params, limits, name=name)
-
-    def reset(self) -> None:
-        super().reset()
-        self.speeds.reset()
 
     def step(self, state: ControlState) -> ControlOutput:
         p = self.params
         t = state.t_s
-        inputs = self.checked_inputs(state)
-        if inputs is None:
-            self.speeds.reset()
+        nom = self.nominal(state)
+        if nom is None:
             return self.protective_stop(t)
-        hand, tcp, q_list = inputs
-        speeds = self.speeds.all(state, hand, self.gate.stamp_s)
+        hand, tcp, q_list, speeds, cmd = nom.hand, nom.tcp, nom.q_list, nom.speeds, nom.cmd
         robot = state.robot
-        v = position_velocity(
-            position_error(tcp, state.goal_in_base), state.goal_velocity_in_base, p
-        )
-        cmd = self.joint_command(state, v, q_list)
-        points = robot.point_jacobians
-        if points is None:
-            points = (PointJacobian("tcp", robot.tcp_in_base, robot.jacobian_in_base[:3]),)
+        points = robot_points(robot)
         bodies = human_bodies(state, hand, p.ssm_separation_offset_m)
         a, b = barrier_rows(points, bodies, speeds, p)
         dq = cmd.dq_radps

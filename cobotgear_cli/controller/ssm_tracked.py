@@ -29,19 +29,16 @@ Each tracked point has its own velocity estimate; a segment takes the faster end
 from __future__ import annotations
 
 import math
-from typing import ClassVar
 
 import numpy as np
 
 from cobotgear_cli.controller.arm import human_bodies
 from cobotgear_cli.controller.arm_law import closest_pair
-from cobotgear_cli.controller.base import SafeController
-from cobotgear_cli.controller.human_speeds import HumanSpeeds
 from cobotgear_cli.controller.modes import Mode
 from cobotgear_cli.controller.output import ControlOutput
-from cobotgear_cli.controller.params import ControllerParams, SsmParams
-from cobotgear_cli.controller.position import position_error, position_velocity
-from cobotgear_cli.controller.state import ControlState, JointLimits, PointJacobian
+from cobotgear_cli.controller.params import SsmParams
+from cobotgear_cli.controller.state import ControlState
+from cobotgear_cli.controller.tracked_nominal import TrackedNominalController, robot_points
 from cobotgear_cli.controller.vec3 import ZERO, Vec3, dot, norm, scale, sub, v3
 
 
@@ -82,33 +79,16 @@ def speed_scale(speed_mps: float, v_allow_mps: float) -> float:
     return v_allow_mps / speed_mps if speed_mps > 0.0 else 1.0
 
 
-class TrackedSsmController(SafeController):
+class TrackedSsmController(TrackedNominalController):
     """SSM on the nominal path with the measured, directed human speed, over the whole arm
     when the state carries the control points (else the TCP alone)."""
 
-    needs_point_jacobians: ClassVar[bool] = True
-
-    def __init__(self, params: ControllerParams, limits: JointLimits, *, name: str | None = None):
-        self.speeds = HumanSpeeds(params)
-        super().__init__(params, limits, name=name)
-
-    def reset(self) -> None:
-        super().reset()
-        self.speeds.reset()
-
     def step(self, state: ControlState) -> ControlOutput:
-        p = self.params
         t = state.t_s
-        inputs = self.checked_inputs(state)
-        if inputs is None:
-            self.speeds.reset()
+        nom = self.nominal(state)
+        if nom is None:
             return self.protective_stop(t)
-        hand, tcp, q_list = inputs
-        speeds = self.speeds.all(state, hand, self.gate.stamp_s)
-        v = position_velocity(
-            position_error(tcp, state.goal_in_base), state.goal_velocity_in_base, p
-        )
-        cmd = self.joint_command(state, v, q_list)
+        hand, tcp, speeds, v, cmd = nom.hand, nom.tcp, nom.speeds, nom.v, nom.cmd
         factor = self._scale(state, hand, speeds, cmd.dq_radps)
         dq = cmd.dq_radps * factor
         self.record_command(dq, t)
@@ -130,10 +110,7 @@ class TrackedSsmController(SafeController):
         """k = min over robot points i and human bodies b of min(1, v_allow(S_ib, v_h,ib) /
         |J_i qdot|): the nominal joint command slowed by one factor."""
         p = self.params
-        robot = state.robot
-        points = robot.point_jacobians
-        if points is None:
-            points = (PointJacobian("tcp", robot.tcp_in_base, robot.jacobian_in_base[:3]),)
+        points = robot_points(state.robot)
         bodies = human_bodies(state, hand, p.ssm_separation_offset_m)
         factor = 1.0
         for cp in points:
