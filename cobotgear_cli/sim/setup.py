@@ -54,6 +54,12 @@ def _world(
     return World(WorldSpec(physics_hz, pedestal_height_m, efforts, tool_offset, tool_radius_m))
 
 
+def forget_worlds() -> None:
+    """Drop this process's cached worlds: the next ``world_for`` builds a new one (for
+    tests of run-order independence; the dropped clients stay connected)."""
+    _world.cache_clear()
+
+
 def world_for(cfg: ExperimentConfig) -> World:
     """The PyBullet world of this process for ``cfg``'s physics rate, pedestal and tool
     (built once per setting, reset per run)."""

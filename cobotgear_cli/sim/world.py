@@ -55,6 +55,11 @@ class World:
         pb.setAdditionalSearchPath(str(share_dir()), physicsClientId=c)
         pb.setTimeStep(1.0 / spec.physics_hz, physicsClientId=c)
         pb.setGravity(0.0, 0.0, -9.81, physicsClientId=c)
+        # Sorted overlapping pairs: contacts are solved in an order set by the bodies, not
+        # by the pair cache's history, so a run's result does not depend on the runs this
+        # world simulated before it (off in this PyBullet build by default; see
+        # docs/interpretation.md, "Run-order independence").
+        pb.setPhysicsEngineParameter(deterministicOverlappingPairs=1, physicsClientId=c)
         self._origin = np.array([0.0, 0.0, spec.pedestal_height_m])
         floor = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
         self.floor = pb.createMultiBody(0.0, floor, physicsClientId=c)

@@ -65,19 +65,19 @@ EVAL_COLUMNS = [
 ]
 
 
-def _episode_config(ep: Episode) -> ExperimentConfig:
+def episode_config(ep: Episode) -> ExperimentConfig:
     return load_config(ep.task, values=ep.overrides())
 
 
 def episode_hash(ep: Episode) -> str:
     """The ``config_hash`` of one (episode, controller) job (``study/identity.py``)."""
-    cfg = _episode_config(ep)
+    cfg = episode_config(ep)
     return config_hash(cfg, ep.seed, cfg.human.scenarios()[0])
 
 
 def run_episode(ep: Episode) -> dict[str, object]:
     """Simulate one (episode, controller) pair and return its evaluation row."""
-    cfg = _episode_config(ep)
+    cfg = episode_config(ep)
     sc = cfg.human.scenarios()[0]
     spec = RunSpec(f"ep{ep.episode}", ep.task, sc, cfg, ep.seed, config_hash(cfg, ep.seed, sc))
     res = simulate_run(spec, "evaluate")
@@ -217,7 +217,7 @@ def evaluate_cells(
     for _out, cell in cells:  # validate the episode configs before locking or writing
         first = episode_jobs(task, episodes, controllers, seed, cell, distribution)
         for job in first[: len(controllers)]:
-            cfg = _episode_config(job)
+            cfg = episode_config(job)
             human_motion(cfg, cfg.human.scenarios()[0], job.seed)
     with ExitStack() as stack:
         for out, _cell in cells:
