@@ -90,13 +90,22 @@ def evaluate(
             "cross the robot) or legacy (the first evaluation's random reaches)",
         ),
     ] = "crossing",
+    tracked: Annotated[
+        str,
+        typer.Option(
+            "--tracked",
+            help="human.tracked_points of every episode, comma-separated: hand (the "
+            "paper's setup), elbow, shoulder, head",
+        ),
+    ] = "hand",
 ) -> None:
     """Randomized, paired episodes per controller: collision rates, clearance, overhead."""
-    from cobotgear_cli.study.episodes import check_distribution
+    from cobotgear_cli.study.episodes import check_distribution, check_tracked
     from cobotgear_cli.study.evaluate import evaluate as run_evaluation
     from cobotgear_cli.study.grid import check_grid, parse_grid, run_grid
 
     check_distribution(distribution)  # before the progress bar: one line on bad input
+    points = check_tracked(tracked)
     names = tuple(c.strip() for c in controllers.split(",") if c.strip())
     cells = parse_grid(grid) if grid else None
     if cells:
@@ -108,7 +117,7 @@ def evaluate(
     with progress("episodes", total) as bar:
         kwargs = dict(task=task, episodes=episodes, controllers=names, out=out, seed=seed)
         kwargs |= dict(workers=workers, scheduler=scheduler, resume=resume, progress=bar.update)
-        kwargs |= dict(distribution=distribution)
+        kwargs |= dict(distribution=distribution, tracked=points)
         df = run_grid(grid=cells, **kwargs) if cells else run_evaluation(**kwargs)
     wall = time.perf_counter() - t0
     typer.echo((out / ("recommendation.md" if cells else "comparison.md")).read_text())

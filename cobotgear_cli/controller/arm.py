@@ -27,9 +27,9 @@ from typing import ClassVar
 import numpy as np
 
 from cobotgear_cli.controller.arm_law import (
-    HumanBody,
     combine_null_space,
     combine_weighted,
+    human_bodies,
     repulsion_rows,
 )
 from cobotgear_cli.controller.base import SafeController
@@ -46,35 +46,17 @@ from cobotgear_cli.controller.joint_mapping import (
 from cobotgear_cli.controller.modes import Mode
 from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.params import ControllerParams
+from cobotgear_cli.controller.ssm_guard import ssm_factor
 from cobotgear_cli.controller.state import ControlState, JointLimits
 from cobotgear_cli.controller.vec3 import saturate, scale
-
-
-def human_bodies(state: ControlState, hand: tuple[float, float, float], hand_radius_m: float):
-    """The bodies the arm law watches: the valid tracked points and the segments between
-    two of them, or the gated hand alone when ``state.human_points`` is empty."""
-    if not state.human_points:
-        return [HumanBody("hand", np.asarray(hand, dtype=float), None, hand_radius_m)]
-    by_name = {}
-    bodies = []
-    for pt in state.human_points:
-        pos = np.asarray(pt.position_in_base, dtype=float)
-        if pt.valid and np.all(np.isfinite(pos)):
-            if pt.name == "hand":
-                pos = np.asarray(hand, dtype=float)  # the gated hand wins over the raw one
-            by_name[pt.name] = pos
-            bodies.append(HumanBody(pt.name, pos, None, pt.radius_m))
-    for seg in state.human_segments:
-        if seg.start in by_name and seg.end in by_name:
-            a, b = by_name[seg.start], by_name[seg.end]
-            bodies.append(HumanBody(seg.name, a, b, seg.radius_m, (seg.start, seg.end)))
-    return bodies
 
 
 class CobotGearArmController(SafeController):
     """The paper's TCP law plus repulsion rows at the control points of the links."""
 
     needs_point_jacobians: ClassVar[bool] = True
+    #: scale the final command by the SSM factor (``cobotgear-ssm``)
+    ssm_guard: ClassVar[bool] = False
 
     def __init__(self, params: ControllerParams, limits: JointLimits, *, name: str | None = None):
         self.inner = CobotGearController(params, limits, name="cobotgear")
@@ -105,12 +87,12 @@ class CobotGearArmController(SafeController):
         if points is None:  # no point kinematics handed in: the paper's law only
             self.record_command(out.dq_radps, t)
             return out
-        dq, joint_scale, lam2 = self._command(state, out, inputs.hand, inputs.q, points)
+        dq, joint_scale, lam2, guard = self._command(state, out, inputs.hand, inputs.q, points)
         self.record_command(dq, t)
         v_out = tuple((state.robot.jacobian_in_base[:3] @ dq).tolist())
         return ControlOutput(
             dq,
-            out.mode,
+            Mode.SSM_SLOW if guard < 1.0 else out.mode,
             v_out,
             out.d_ro_m,
             out.cos_angle,
@@ -136,8 +118,11 @@ class CobotGearArmController(SafeController):
         lam2 = damping(w, p.dls_lambda_max, p.dls_w0) if math.isfinite(w) else p.dls_lambda_max**2
         dq_task = damped_least_squares(jac, twist.copy(), lam2)
         bodies = human_bodies(state, hand, p.arm.hand_radius_m)
-        speeds = self.speeds.all(state, hand, self.gate.stamp_s) if p.arm.match_approach else None
-        rows = repulsion_rows(points, bodies, dq_task, p.d_at, p.arm, p.rho_min_m, speeds)
+        speeds = None
+        if p.arm.match_approach or self.ssm_guard:
+            speeds = self.speeds.all(state, hand, self.gate.stamp_s)
+        approach = speeds if p.arm.match_approach else None
+        rows = repulsion_rows(points, bodies, dq_task, p.d_at, p.arm, p.rho_min_m, approach)
         self.last_rows = rows
         if not rows:
             dq = dq_task
@@ -146,7 +131,7 @@ class CobotGearArmController(SafeController):
         else:
             dq = combine_null_space(jac, twist, rows, p.arm.orientation_weight, lam2)[0]
         if not np.all(np.isfinite(dq)):
-            return np.zeros(6), 0.0, lam2
+            return np.zeros(6), 0.0, lam2, 0.0
         extra = 1.0
         if not (w >= p.singular_check_w):
             extra = (
@@ -159,5 +144,19 @@ class CobotGearArmController(SafeController):
             q_list, dq_list, self.limits.lower_rad, self.limits.upper_rad, p.joint_limit_margin_rad
         )
         s *= uniform_speed_scale(dq_list, self.limits.speed_radps)
+        guard = 1.0
+        if self.ssm_guard and speeds is not None:
+            near = human_bodies(state, hand, p.ssm_separation_offset_m)
+            guard = ssm_factor(points, near, speeds, dq * s, p.ssm)
         lim = self.limits.speed_radps
-        return np.clip(dq * s, -lim, lim), s, lam2
+        return np.clip(dq * s * guard, -lim, lim), s * guard, lam2, guard
+
+
+class CobotGearSsmController(CobotGearArmController):
+    """``cobotgear-arm`` with an SSM guard on its final command (docs/controllers.md,
+    "cobotgear-ssm"): the avoidance steers, and the factor k of ``controller/ssm_guard.py``
+    (ISO/TS 15066 SSM with the measured human speed) slows and stops the robot when a
+    tracked body approaches faster than the arm can get out of its way. Switching the
+    guard off gives ``cobotgear-arm``."""
+
+    ssm_guard: ClassVar[bool] = True

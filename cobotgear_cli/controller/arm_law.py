@@ -25,7 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from cobotgear_cli.controller.arm_params import ArmParams
-from cobotgear_cli.controller.state import PointJacobian
+from cobotgear_cli.controller.state import ControlState, PointJacobian
 
 
 class HumanBody(NamedTuple):
@@ -36,6 +36,29 @@ class HumanBody(NamedTuple):
     end: np.ndarray | None
     radius_m: float
     ends: tuple[str, ...] = ()  #: the tracked points a segment joins (their names)
+
+
+def human_bodies(
+    state: ControlState, hand: tuple[float, float, float], hand_radius_m: float
+) -> list[HumanBody]:
+    """The bodies the arm law watches: the valid tracked points and the segments between
+    two of them, or the gated hand alone when ``state.human_points`` is empty."""
+    if not state.human_points:
+        return [HumanBody("hand", np.asarray(hand, dtype=float), None, hand_radius_m)]
+    by_name = {}
+    bodies = []
+    for pt in state.human_points:
+        pos = np.asarray(pt.position_in_base, dtype=float)
+        if pt.valid and np.all(np.isfinite(pos)):
+            if pt.name == "hand":
+                pos = np.asarray(hand, dtype=float)  # the gated hand wins over the raw one
+            by_name[pt.name] = pos
+            bodies.append(HumanBody(pt.name, pos, None, pt.radius_m))
+    for seg in state.human_segments:
+        if seg.start in by_name and seg.end in by_name:
+            a, b = by_name[seg.start], by_name[seg.end]
+            bodies.append(HumanBody(seg.name, a, b, seg.radius_m, (seg.start, seg.end)))
+    return bodies
 
 
 class RepulsionRow(NamedTuple):

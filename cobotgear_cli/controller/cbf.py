@@ -26,8 +26,7 @@ from __future__ import annotations
 import numpy as np
 import quadprog
 
-from cobotgear_cli.controller.arm import human_bodies
-from cobotgear_cli.controller.arm_law import nearest_contact
+from cobotgear_cli.controller.arm_law import human_bodies, nearest_contact
 from cobotgear_cli.controller.joint_mapping import limit_margin_scale
 from cobotgear_cli.controller.modes import Mode
 from cobotgear_cli.controller.output import ControlOutput

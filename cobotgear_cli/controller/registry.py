@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from cobotgear_cli.controller.arm import CobotGearArmController
+from cobotgear_cli.controller.arm import CobotGearArmController, CobotGearSsmController
 from cobotgear_cli.controller.base import SafeController
 from cobotgear_cli.controller.cbf import CbfController
 from cobotgear_cli.controller.cobotgear import CobotGearController
@@ -40,6 +40,7 @@ CONTROLLERS: dict[str, Factory] = {
     "cobotgear": _plain(CobotGearController),
     "cobotgear-velocity": _velocity_aware,
     "cobotgear-arm": _plain(CobotGearArmController),
+    "cobotgear-ssm": _plain(CobotGearSsmController),
     "ssm": _plain(TrackedSsmController),
     "ssm-iso13855": _plain(SsmController),
     "cbf": _plain(CbfController),

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from cobotgear_cli.config.human_body import TRACKABLE_POINTS
 from cobotgear_cli.errors import ConfigError
 
 #: Share of worst-case (ISO 13855) episodes of the legacy distribution.
@@ -27,6 +28,10 @@ WORST_CASE_SHARE = 0.2
 #: The distributions ``evaluate --distribution`` takes; the first is the default.
 DISTRIBUTIONS = ("crossing", "legacy")
 DEFAULT_DISTRIBUTION = DISTRIBUTIONS[0]
+
+
+#: the points every episode tracks unless ``--tracked`` says otherwise (the paper's setup)
+DEFAULT_TRACKED: tuple[str, ...] = ("hand",)
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -65,6 +70,22 @@ def check_distribution(distribution: str) -> None:
         raise ConfigError(
             f"evaluation distribution {distribution!r}: choose {' or '.join(DISTRIBUTIONS)}"
         )
+
+
+def check_tracked(text: str) -> tuple[str, ...]:
+    """``--tracked`` as point names (ConfigError on an unknown, repeated or missing hand)."""
+    names = tuple(n.strip() for n in text.split(","))
+    for n in names:
+        if n not in TRACKABLE_POINTS:
+            raise ConfigError(
+                f"--tracked {n!r} is not a trackable point; choose from "
+                f"{', '.join(TRACKABLE_POINTS)}"
+            )
+    if len(set(names)) != len(names):
+        raise ConfigError(f"--tracked {text!r}: a point is listed twice")
+    if "hand" not in names:
+        raise ConfigError("--tracked must include hand (the controllers' TCP law reads it)")
+    return names
 
 
 def episode_values(
@@ -122,13 +143,18 @@ def episode_jobs(
     seed: int,
     cell: tuple[tuple[str, Any], ...] = (),
     distribution: str = DEFAULT_DISTRIBUTION,
+    tracked: tuple[str, ...] = DEFAULT_TRACKED,
 ) -> list[Episode]:
     """Every (episode, controller) job, in (episode, controller) order; ``cell`` (a grid
-    cell's overrides) is the same for all of them, so the episodes stay paired across cells."""
+    cell's overrides) is the same for all of them, so the episodes stay paired across cells.
+    ``tracked`` sets ``human.tracked_points`` in every episode (the paper's hand alone adds
+    no override, so those episodes and their hashes are the plain ones)."""
     jobs = []
     for i in range(episodes):
         es = episode_seed(seed, i)
         values, worst, kind = episode_values(task, es, distribution)
+        if tuple(tracked) != DEFAULT_TRACKED:
+            values = (*values, ("human.tracked_points", list(tracked)))
         for c in controllers:
             jobs.append(Episode(task, i, c, es, values, worst, cell, kind))
     return jobs

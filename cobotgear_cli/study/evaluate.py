@@ -26,6 +26,7 @@ from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_jso
 from cobotgear_cli.sim.setup import human_motion
 from cobotgear_cli.study.episodes import (
     DEFAULT_DISTRIBUTION,
+    DEFAULT_TRACKED,
     Episode,
     check_distribution,
     episode_jobs,
@@ -170,13 +171,15 @@ def evaluate(
     report: bool = True,
     cell: tuple[tuple[str, Any], ...] = (),
     distribution: str = DEFAULT_DISTRIBUTION,
+    tracked: tuple[str, ...] = DEFAULT_TRACKED,
 ) -> pd.DataFrame:
     """Run the paired episodes of ``distribution`` (study/episodes.py) and write
     evaluation.csv, comparison.csv/.md and (with ``report``) the figures under ``out``;
     returns the evaluation table, whose
     ``attrs["kept"]`` counts the rows ``resume`` kept (same ``config_hash``, file matching
     ``evaluation.manifest.json``). ``cell`` (dotted key -> value pairs, one cell of
-    ``--grid``) overrides every episode's config. Holds ``out``'s lock throughout."""
+    ``--grid``) overrides every episode's config; ``tracked`` is every episode's
+    ``human.tracked_points``. Holds ``out``'s lock throughout."""
     batch = [(out, cell)]
     return evaluate_cells(
         task,
@@ -190,6 +193,7 @@ def evaluate(
         progress,
         report,
         distribution,
+        tracked,
     )[0]
 
 
@@ -205,6 +209,7 @@ def evaluate_cells(
     progress: Callable[[int], None] | None = None,
     report: bool = True,
     distribution: str = DEFAULT_DISTRIBUTION,
+    tracked: tuple[str, ...] = DEFAULT_TRACKED,
 ) -> list[pd.DataFrame]:
     """:func:`evaluate` for several cells (``--grid``) in one batch of jobs, so that the
     workers stay busy across cells; one evaluation table per cell, in order. Every cell's
@@ -215,7 +220,7 @@ def evaluate_cells(
     if scheduler:
         check_scheduler(scheduler)
     for _out, cell in cells:  # validate the episode configs before locking or writing
-        first = episode_jobs(task, episodes, controllers, seed, cell, distribution)
+        first = episode_jobs(task, episodes, controllers, seed, cell, distribution, tracked)
         for job in first[: len(controllers)]:
             cfg = episode_config(job)
             human_motion(cfg, cfg.human.scenarios()[0], job.seed)
@@ -235,6 +240,7 @@ def evaluate_cells(
             progress,
             report,
             distribution,
+            tracked,
         )
 
 
@@ -250,12 +256,13 @@ def _evaluate_locked(
     progress: Callable[[int], None] | None,
     report: bool,
     distribution: str,
+    tracked: tuple[str, ...],
 ) -> list[pd.DataFrame]:
     runs: list[_CellRows] = []
     items: list[Episode | tuple[str, tuple]] = []
     owner: list[int] = []
     for k, (out, cell) in enumerate(cells):
-        jobs = episode_jobs(task, episodes, controllers, seed, cell, distribution)
+        jobs = episode_jobs(task, episodes, controllers, seed, cell, distribution, tracked)
         runs.append(_CellRows(out, jobs, resume))
         # the baseline is one more job, first, so that it overlaps the episodes; without a
         # cell, the crossing distribution's nominal run is that baseline, simulated already
@@ -285,7 +292,7 @@ def _evaluate_locked(
     for run, (out, cell) in zip(runs, cells, strict=True):
         df = run.frame()
         df["overhead_s"] = df["task_time_s"].astype(float) - run.base
-        meta: dict[str, Any] = {"distribution": distribution}
+        meta: dict[str, Any] = {"distribution": distribution, "tracked_points": list(tracked)}
         meta |= {"cell": dict(cell)} if cell else {}
         _write_tables(out, df, task, episodes, controllers, seed, run.base, report, meta)
         df.attrs["kept"] = run.kept

@@ -34,7 +34,7 @@ from cobotgear_cli.config import ExperimentConfig, load_config
 from cobotgear_cli.config.loading import parse_set, with_values
 from cobotgear_cli.errors import ConfigError, Interrupted
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_json
-from cobotgear_cli.study.episodes import DEFAULT_DISTRIBUTION
+from cobotgear_cli.study.episodes import DEFAULT_DISTRIBUTION, DEFAULT_TRACKED
 from cobotgear_cli.study.evaluate import check_request, evaluate_cells
 
 #: The largest grid accepted (cells, before the controllers and episodes multiply it).
@@ -196,6 +196,7 @@ def run_grid(
     resume: bool = False,
     progress: Callable[[int], None] | None = None,
     distribution: str = DEFAULT_DISTRIBUTION,
+    tracked: tuple[str, ...] = DEFAULT_TRACKED,
 ) -> pd.DataFrame:
     """Evaluate every cell (paired episodes of ``distribution``, every controller) and
     write the grid table, the Pareto figure and the recommendation; returns the grid
@@ -218,6 +219,7 @@ def run_grid(
             progress,
             False,
             distribution=distribution,
+            tracked=tracked,
         )
     except Interrupted as exc:
         raise Interrupted(
@@ -240,6 +242,7 @@ def run_grid(
             "controllers": list(controllers),
             "seed": seed,
             "distribution": distribution,
+            "tracked_points": list(tracked),
             "grid": {k: list(v) for k, v in zip(grid.keys, grid.values, strict=True)},
             "rate": rate_columns(table.columns).rate,
         },

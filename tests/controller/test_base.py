@@ -144,6 +144,7 @@ def test_the_base_is_abstract_and_the_registry_names_every_controller():
         "cobotgear",
         "cobotgear-velocity",
         "cobotgear-arm",
+        "cobotgear-ssm",
         "ssm",
         "ssm-iso13855",
         "cbf",

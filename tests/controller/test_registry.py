@@ -12,6 +12,7 @@ def test_registry_names():
         "cobotgear",
         "cobotgear-velocity",
         "cobotgear-arm",
+        "cobotgear-ssm",
         "ssm",
         "ssm-iso13855",
         "cbf",

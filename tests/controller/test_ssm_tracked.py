@@ -8,7 +8,7 @@ import numpy as np
 from cobotgear_cli.controller import ControllerParams, Mode
 from cobotgear_cli.controller.params import SsmParams
 from cobotgear_cli.controller.registry import make_controller
-from cobotgear_cli.controller.ssm_tracked import (
+from cobotgear_cli.controller.ssm_guard import (
     allowed_speed_measured,
     directed_human_speed,
     protective_separation_measured,
