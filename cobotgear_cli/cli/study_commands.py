@@ -101,6 +101,7 @@ def evaluate(
 ) -> None:
     """Randomized, paired episodes per controller: collision rates, clearance, overhead."""
     from cobotgear_cli.study.episodes import check_distribution, check_tracked
+    from cobotgear_cli.study.evaluate import check_episodes
     from cobotgear_cli.study.evaluate import evaluate as run_evaluation
     from cobotgear_cli.study.grid import check_grid, parse_grid, run_grid
 
@@ -110,6 +111,8 @@ def evaluate(
     cells = parse_grid(grid) if grid else None
     if cells:
         check_grid(task, episodes, names, cells)  # refuse bad cells before the progress bar
+    values = [c.values for c in cells.cells()] if cells else [()]
+    check_episodes(task, episodes, names, values, seed, distribution, points)
     check_out(out)
     t0 = time.perf_counter()
     total = episodes * len(names) * (cells.size if cells else 1)

@@ -133,6 +133,7 @@ class _Episode:
         self.snap = None
         animate = sim.render_fps > 0 and opts.animate
         self.n_frame = round(sim.physics_hz / sim.render_fps) if animate else 0
+        self.follow_human = bool(self.carries or self.n_frame)  # place it every step
         if self.n_frame or opts.snapshot:
             from cobotgear_cli.sim.render import Renderer
 
@@ -154,7 +155,8 @@ class _Episode:
             t = step * dt
             need_tick = step % n_tick == 0
             need_trace = step % n_trace == 0
-            if self.moving:
+            near = self.check_contacts or self.follow_human or self.world.free_drive
+            if self.moving and (need_trace or near):  # far: placed at the trace samples only
                 self._move_human(t)
             if need_tick or need_trace or self.world.free_drive:
                 self.q, self.dq = self.world.joint_state()

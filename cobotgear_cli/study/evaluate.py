@@ -10,6 +10,8 @@ finished rows.
 
 from __future__ import annotations
 
+import os
+import time
 from collections.abc import Callable, Sequence
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import ExitStack
@@ -18,12 +20,18 @@ from typing import Any
 
 import pandas as pd
 
-from cobotgear_cli.analysis.comparison import MODES, comparison, rms_jerk
-from cobotgear_cli.config import ExperimentConfig, load_config
+from cobotgear_cli.analysis.comparison import comparison
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES
 from cobotgear_cli.errors import ConfigError, Interrupted
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_json
 from cobotgear_cli.sim.setup import human_motion
+from cobotgear_cli.study.episode_run import (
+    EVAL_COLUMNS,
+    baseline_time,
+    episode_config,
+    episode_hash,
+    run_episode,
+)
 from cobotgear_cli.study.episodes import (
     DEFAULT_DISTRIBUTION,
     DEFAULT_TRACKED,
@@ -32,92 +40,13 @@ from cobotgear_cli.study.episodes import (
     episode_jobs,
 )
 from cobotgear_cli.study.executor import check_scheduler, run_ordered
-from cobotgear_cli.study.identity import config_hash
 from cobotgear_cli.study.lock import output_lock
 from cobotgear_cli.study.manifest import write_manifest
 from cobotgear_cli.study.nominal import nominal_task_time
 from cobotgear_cli.study.outdir import check_owner, move_stale, stale_dest, stale_figures
 from cobotgear_cli.study.resume import EVAL_MANIFEST, finished_episode_rows
-from cobotgear_cli.study.road import RunSpec, simulate_baseline, simulate_run
 
 TASKS = ("triangle", "pick-and-place")
-EVAL_COLUMNS = [
-    "episode",
-    "controller",
-    "seed",
-    "collisions",
-    "robot_moving_contacts",
-    "max_contact_speed_mps",
-    "max_contact_energy_j",
-    "pfl_exceeded",
-    "ssm_violation_s",
-    "min_clearance_m",
-    "task_time_s",
-    "overhead_s",
-    "completed",
-    "path_length_m",
-    "rms_jerk_mps3",
-    "free_drive_entries",
-    "protective_stops",
-    *[f"time_{m}_s" for m in MODES],
-    "worst_case",
-    "episode_kind",
-    "config_hash",
-]
-
-
-def episode_config(ep: Episode) -> ExperimentConfig:
-    return load_config(ep.task, values=ep.overrides())
-
-
-def episode_hash(ep: Episode) -> str:
-    """The ``config_hash`` of one (episode, controller) job (``study/identity.py``)."""
-    cfg = episode_config(ep)
-    return config_hash(cfg, ep.seed, cfg.human.scenarios()[0])
-
-
-def run_episode(ep: Episode) -> dict[str, object]:
-    """Simulate one (episode, controller) pair and return its evaluation row."""
-    cfg = episode_config(ep)
-    sc = cfg.human.scenarios()[0]
-    spec = RunSpec(f"ep{ep.episode}", ep.task, sc, cfg, ep.seed, config_hash(cfg, ep.seed, sc))
-    res = simulate_run(spec, "evaluate")
-    s = res.summary
-    modes = pd.Series(res.outcome.tick_modes).value_counts()
-    period = cfg.sim.steps_per_tick / cfg.sim.physics_hz
-    row: dict[str, object] = {
-        "episode": ep.episode,
-        "controller": ep.controller,
-        "seed": ep.seed,
-        "collisions": s.collisions,
-        "robot_moving_contacts": s.robot_moving_contacts,
-        "max_contact_speed_mps": s.max_contact_speed_mps,
-        "max_contact_energy_j": s.max_contact_energy_j,
-        "pfl_exceeded": s.pfl_exceeded,
-        "ssm_violation_s": s.ssm_violation_s,
-        "min_clearance_m": s.min_clearance_m,
-        "task_time_s": s.task_time_s,
-        "overhead_s": float("nan"),
-        "completed": bool(s.task_time_s == s.task_time_s),
-        "path_length_m": s.path_length_m,
-        "rms_jerk_mps3": rms_jerk(res.outcome.trace),
-        "free_drive_entries": s.free_drive_entries,
-        "protective_stops": s.protective_stops,
-    }
-    for m in MODES:
-        row[f"time_{m}_s"] = round(float(modes.get(m, 0)) * period, 6)
-    row["worst_case"] = ep.worst_case
-    row["episode_kind"] = ep.kind
-    row["config_hash"] = spec.config_hash
-    return row
-
-
-def baseline_time(task: str, cell: tuple[tuple[str, Any], ...] = ()) -> float:
-    """Task time of ``none`` without the human (the overhead reference), with a grid
-    cell's overrides when there is one."""
-    cfg = load_config(task, values={**dict(cell), "controller.kind": "none"})
-    spec = RunSpec("baseline", task, cfg.human.scenarios()[0], cfg, 0)
-    return simulate_baseline(spec).summary.task_time_s
 
 
 def check_request(task: str, episodes: int, controllers: tuple[str, ...]) -> None:
@@ -197,6 +126,27 @@ def evaluate(
     )[0]
 
 
+def check_episodes(
+    task: str,
+    episodes: int,
+    controllers: tuple[str, ...],
+    cells: Sequence[tuple[tuple[str, Any], ...]] = ((),),
+    seed: int = 0,
+    distribution: str = DEFAULT_DISTRIBUTION,
+    tracked: tuple[str, ...] = DEFAULT_TRACKED,
+) -> None:
+    """Refuse a request whose first episode cannot run (ConfigError), before anything is
+    locked, written or shown: the task, the controllers, the distribution and the first
+    episode's config and human motion in every cell."""
+    check_request(task, episodes, controllers)
+    check_distribution(distribution)
+    for cell in cells:
+        first = episode_jobs(task, 1, controllers, seed, cell, distribution, tracked)
+        for job in first:
+            cfg = episode_config(job)
+            human_motion(cfg, cfg.human.scenarios()[0], job.seed)
+
+
 def evaluate_cells(
     task: str,
     episodes: int,
@@ -215,15 +165,9 @@ def evaluate_cells(
     workers stay busy across cells; one evaluation table per cell, in order. Every cell's
     folder is locked for the whole batch. Every cell faces the same humans (the crossing
     distribution plans them against the task file's nominal path, not the cell's)."""
-    check_request(task, episodes, controllers)
-    check_distribution(distribution)
     if scheduler:
         check_scheduler(scheduler)
-    for _out, cell in cells:  # validate the episode configs before locking or writing
-        first = episode_jobs(task, episodes, controllers, seed, cell, distribution, tracked)
-        for job in first[: len(controllers)]:
-            cfg = episode_config(job)
-            human_motion(cfg, cfg.human.scenarios()[0], job.seed)
+    check_episodes(task, episodes, controllers, [c for _o, c in cells], seed, distribution, tracked)
     with ExitStack() as stack:
         for out, _cell in cells:
             stack.enter_context(output_lock(out))
@@ -258,6 +202,7 @@ def _evaluate_locked(
     distribution: str,
     tracked: tuple[str, ...],
 ) -> list[pd.DataFrame]:
+    t0 = time.perf_counter()
     runs: list[_CellRows] = []
     items: list[Episode | tuple[str, tuple]] = []
     owner: list[int] = []
@@ -295,9 +240,37 @@ def _evaluate_locked(
         meta: dict[str, Any] = {"distribution": distribution, "tracked_points": list(tracked)}
         meta |= {"cell": dict(cell)} if cell else {}
         _write_tables(out, df, task, episodes, controllers, seed, run.base, report, meta)
+        if not cell:  # how this invocation ran (untracked but for the long evaluations)
+            line = command_line(task, episodes, controllers, seed, workers, out, distribution)
+            if tuple(tracked) != DEFAULT_TRACKED:
+                line += f" --tracked {','.join(tracked)}"
+            record = {"command": line, "wall_time_s": round(time.perf_counter() - t0, 1)}
+            record |= {"workers": workers, "cpu_count": os.cpu_count() or 1}
+            write_json(out / RUN_RECORD, record | {"rows_run": len(df) - run.kept})
         df.attrs["kept"] = run.kept
         frames.append(df)
     return frames
+
+
+#: the file in DIR saying how the last ``evaluate`` into DIR ran (command, wall time, cores)
+RUN_RECORD = "run.json"
+
+
+def command_line(
+    task: str,
+    episodes: int,
+    controllers: tuple[str, ...],
+    seed: int,
+    workers: int,
+    out: Path,
+    distribution: str,
+) -> str:
+    """The ``cobotgear evaluate`` command that runs this evaluation."""
+    line = f"cobotgear evaluate --task {task} --episodes {episodes} --controllers "
+    line += f"{','.join(controllers)} --seed {seed} --workers {workers} --out {out}"
+    return line + (
+        "" if distribution == DEFAULT_DISTRIBUTION else f" --distribution {distribution}"
+    )
 
 
 def _job(item: Episode | tuple[str, tuple]) -> dict[str, object] | float:

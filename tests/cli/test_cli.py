@@ -33,8 +33,8 @@ def test_config_show_prints_effective_toml():
         (["--set", "controller.kind=foo"], "controller.kind 'foo' is not a controller"),
         (
             ["--controller", "foo"],
-            "choose from none, apf, cobotgear, cobotgear-velocity, cobotgear-arm, ssm, "
-            "ssm-iso13855, cbf",
+            "choose from none, apf, cobotgear, cobotgear-velocity, cobotgear-arm, cobotgear-ssm, "
+            "ssm, ssm-iso13855, cbf",
         ),
         (["--set", "task.goal=[3.0,0.0,0.7]"], "not reachable"),
         (["--set", 'task.start="x"'], "task.start"),

@@ -6,8 +6,8 @@ starts touching while the first contact lasts. That was reported as a robot-movi
 contact in an episode with ``collisions = 0`` until a contact episode that began in free
 drive made all its pairs guiding."""
 
+from cobotgear_cli.study.episode_run import run_episode
 from cobotgear_cli.study.episodes import episode_jobs
-from cobotgear_cli.study.evaluate import run_episode
 
 
 def test_moving_contacts_imply_a_collision():

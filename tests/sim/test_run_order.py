@@ -16,8 +16,8 @@ import pybullet as pb
 import pytest
 
 from cobotgear_cli.sim import setup
+from cobotgear_cli.study.episode_run import episode_config, run_episode
 from cobotgear_cli.study.episodes import episode_jobs
-from cobotgear_cli.study.evaluate import episode_config, run_episode
 
 #: a mocap episode whose contacts are chaotic enough to show a different solve order
 PROBE, BEFORE = 101, 100

@@ -220,7 +220,7 @@ def test_cli_refuses_an_unknown_distribution_in_one_line(tmp_path):
 
 
 def test_the_nominal_task_time_is_the_evaluation_baseline():
-    from cobotgear_cli.study.evaluate import baseline_time
+    from cobotgear_cli.study.episode_run import baseline_time
     from cobotgear_cli.study.nominal import nominal_task_time
 
     assert nominal_task_time("triangle") == baseline_time("triangle")
