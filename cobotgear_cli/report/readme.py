@@ -31,6 +31,7 @@ class ReportParts:
     ablation_md: str = ""
     grid_md: str = ""
     grid_episodes: int = 0
+    long_evals: tuple[str, ...] = ()
 
 
 def gains_text(c: ControllerParams) -> str:
@@ -76,15 +77,35 @@ def _evaluation(md: str, episodes: int) -> str:
     return f"""
 ## Monte Carlo evaluation (`cobotgear evaluate`): every controller, paired episodes
 
-{episodes} randomized triangle episodes (random reaches into the shared area, a fifth
-at ISO 13855 worst-case speeds, random tracker noise and glitches), each faced by every
-controller. Collision rate: episodes with any robot-human contact, with its 95 % Wilson
-interval; overhead: task time against `none` without the human. A small run, sized for
-`make reproduce-figures`; run `cobotgear evaluate --episodes 100` for tighter intervals.
+{episodes} triangle episodes of the default (crossing) distribution, each faced by every
+controller: a whole-arm person whose reaches, walks and mocap clips cross the robot's
+nominal path, a fifth at ISO 13855 worst-case speeds (docs/controllers.md). Contact rates
+with their 95 % Wilson intervals; overhead: task time against `none` without the human. A
+small run, sized for `make reproduce-figures`; the 500-episode runs are below.
 
 ![evaluation](evaluation/figures/evaluation.png)
 
 {md}"""
+
+
+def long_evaluation(name: str, comparison_md: str, record: dict) -> str:
+    """The section of one long evaluation folder ``name`` (``results/evaluation-500*``):
+    the command that made it, its wall time and cores (its ``run.json``), its table."""
+    return f"""
+### `{name}`
+
+Made with `{record["command"]}` in {record["wall_time_s"]:.0f} s of wall time with
+{record["workers"]} workers on a {record["cpu_count"]}-core machine (`{name}/run.json`);
+the table is its `comparison.md`.
+
+{comparison_md.strip()}
+"""
+
+
+def _long_evaluations(sections: tuple[str, ...]) -> str:
+    return """
+## 500-episode evaluations (run by hand; `make reproduce-figures` only copies their tables)
+""" + "".join(sections)
 
 
 def _grid(md: str, episodes: int) -> str:
@@ -158,6 +179,8 @@ def results_readme(r: ReportParts) -> str:
 """
     if r.eval_md:
         section += _evaluation(r.eval_md, r.eval_episodes)
+    if r.long_evals:
+        section += _long_evaluations(r.long_evals)
     if r.grid_md:
         section += _grid(r.grid_md, r.grid_episodes)
     if r.fault_md:

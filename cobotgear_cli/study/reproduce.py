@@ -17,6 +17,7 @@ Writes under OUT (default ``results/``):
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,6 +39,7 @@ from cobotgear_cli.report.readme import (
     ReportParts,
     claims_block,
     gains_text,
+    long_evaluation,
     results_readme,
     update_block,
 )
@@ -112,6 +114,18 @@ def _grid(out: Path, workers: int, progress: Progress | None) -> pd.DataFrame:
     )
 
 
+def long_evaluations(out: Path) -> tuple[str, ...]:
+    """The sections of the long evaluations kept in ``out`` (``evaluation-500*`` folders
+    with a ``comparison.md`` and a ``run.json``), in name order."""
+    sections = []
+    for d in sorted(out.glob("evaluation-500*")):
+        md, record = d / "comparison.md", d / "run.json"
+        if md.is_file() and record.is_file():
+            data = json.loads(record.read_text(encoding="utf-8"))
+            sections.append(long_evaluation(d.name, md.read_text(encoding="utf-8"), data))
+    return tuple(sections)
+
+
 def run_reproduce(
     out: Path,
     workers: int,
@@ -170,6 +184,7 @@ def run_reproduce(
         ablation_md=ablation_md,
         grid_md=grid_md,
         grid_episodes=GRID_EPISODES,
+        long_evals=long_evaluations(out),
     )
     atomic_write_text(out / "README.md", results_readme(parts))
     target = readme or repository_readme(out)

@@ -1,5 +1,7 @@
 """The Monte Carlo evaluation: pairing, determinism across workers and backends, resume."""
 
+import json
+
 import pandas as pd
 import pytest
 
@@ -57,8 +59,12 @@ def test_resume_keeps_only_rows_of_the_same_identity_in_an_intact_file(tmp_path)
     evaluate("triangle", 1, CTRLS, out, seed=1, workers=1, report=False)
     first = pd.read_csv(out / "evaluation.csv", dtype={"config_hash": str})
     assert first["config_hash"].nunique() == 2  # one identity per (episode, controller)
+    record = json.loads((out / "run.json").read_text())
+    assert record["rows_run"] == 2 and record["workers"] == 1 and record["wall_time_s"] > 0
+    assert record["command"].startswith("cobotgear evaluate --task triangle --episodes 1 ")
     same = evaluate("triangle", 1, CTRLS, out, seed=1, workers=1, resume=True, report=False)
     assert same.attrs["kept"] == 2  # control
+    assert json.loads((out / "run.json").read_text())["rows_run"] == 0  # this invocation's
     other = evaluate("triangle", 1, CTRLS, out, seed=2, workers=1, resume=True, report=False)
     assert other.attrs["kept"] == 0 and set(other["seed"]) != set(first["seed"])
     fewer = evaluate("triangle", 1, ("none",), out, seed=2, workers=1, resume=True, report=False)
