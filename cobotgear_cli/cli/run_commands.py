@@ -62,6 +62,12 @@ TASK_COLUMNS = [
 ]
 
 
+def _short(v: float) -> str:
+    """A summary number with 4 decimals and no trailing zeros (3 laps, not 3.0000)."""
+    text = f"{v:.4f}".rstrip("0").rstrip(".")
+    return "0" if text == "-0" else text
+
+
 def _experiment(req: ExperimentRequest, workers_max: int) -> None:
     """Plan, run with a progress bar, and print the summary of one request."""
     from cobotgear_cli.study.experiment import (
@@ -85,8 +91,11 @@ def _experiment(req: ExperimentRequest, workers_max: int) -> None:
     df = done.result.summary
     is_task = bool(p.runs) and p.runs[0].config.task.kind != "point_to_point"
     cols = TASK_COLUMNS if is_task else POINT_COLUMNS
-    typer.echo(df[cols].to_string(index=False, float_format=lambda v: f"{v:.4f}"))
+    typer.echo(df[cols].to_string(index=False, float_format=_short))
     pngs = ", ".join(str(f) for f in done.figures if f.suffix == ".png")
+    gifs = sorted(p.out_dir.glob("runs/*/animation.gif"))
+    if gifs:
+        pngs += f", {len(gifs)} animation(s) ({gifs[0]}{', ...' if len(gifs) > 1 else ''})"
     res = done.result
     if req.resume:
         typer.echo(

@@ -44,7 +44,7 @@ def test_a_resting_or_receding_hand_leaves_the_arm_command_unchanged():
     for speed in (0.0, -1.0):
         guarded, plain = _run("cobotgear-ssm", speed), _run("cobotgear-arm", speed)
         assert guarded.mode is plain.mode and guarded.mode is not Mode.SSM_SLOW
-        assert np.allclose(guarded.dq_radps, plain.dq_radps, atol=1e-12)
+        assert np.array_equal(guarded.dq_radps, plain.dq_radps)  # to the last bit
 
 
 def test_the_guarded_command_is_the_arm_command_scaled_down():
