@@ -50,7 +50,7 @@ class _Observation:
     step: int
     q: np.ndarray
     dq: np.ndarray  # the motors' joint-speed target, rad/s
-    poses: dict[int, Pose]
+    poses: dict[int, tuple]  # body -> its getBasePositionAndOrientation answer
 
 
 @dataclass(slots=True)
@@ -67,8 +67,9 @@ class _Open:
     # (energy J, closing speed m/s, robot effective mass kg) at the largest energy
 
 
-def _pose(client: int, body: int) -> Pose:
-    pos, quat = pb.getBasePositionAndOrientation(body, physicsClientId=client)
+def _pose(raw: tuple) -> Pose:
+    """(position, rotation matrix) of a ``getBasePositionAndOrientation`` answer."""
+    pos, quat = raw
     rot = np.array(pb.getMatrixFromQuaternion(quat)).reshape(3, 3)
     return np.array(pos), rot
 
@@ -109,7 +110,8 @@ class ContactMonitor:
         if pairs and not self._open:  # a contact episode begins (the loop's collision count)
             self._episode_guiding = free_drive
         q, _ = w.joint_state()
-        now = _Observation(step, q, w.motor_velocity(), {b: _pose(c, b) for b in regions})
+        raw = {b: pb.getBasePositionAndOrientation(b, physicsClientId=c) for b in regions}
+        now = _Observation(step, q, w.motor_velocity(), raw)  # poses made when a pair needs them
         pre = now if gap or self._prev is None else self._prev
         for key, pt in pairs.items():
             self._update(key, pt, t_s, free_drive, pre, now, regions[key[1]])
@@ -159,8 +161,8 @@ class ContactMonitor:
         now and one step earlier (zero without an earlier pose)."""
         if pre is now or body not in pre.poses:
             return np.zeros(3)
-        x1, r1 = now.poses[body]
-        x0, r0 = pre.poses[body]
+        x1, r1 = _pose(now.poses[body])
+        x0, r0 = _pose(pre.poses[body])
         p0 = x0 + r0 @ (r1.T @ (p - x1))
         return (p - p0) / self.dt
 

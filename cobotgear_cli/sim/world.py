@@ -22,6 +22,7 @@ from cobotgear_cli.sim.pose import HumanPose
 CLEARANCE_CAP_M = 0.25
 
 _RZ_PI = np.array([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
+_RZ_PI_DIAG = np.diag(_RZ_PI).copy()  # the same rotation as an elementwise product
 
 
 class HumanExtras(Protocol):
@@ -133,7 +134,8 @@ class World:
 
     # -- frames ------------------------------------------------------------------------
     def base_to_world(self, p_in_base: np.ndarray) -> np.ndarray:
-        return _RZ_PI @ np.asarray(p_in_base, dtype=float) + self._origin
+        # the diagonal product is _RZ_PI @ p to the bit once the origin is added
+        return np.asarray(p_in_base, dtype=float) * _RZ_PI_DIAG + self._origin
 
     def world_to_base(self, p_world: np.ndarray) -> np.ndarray:
         return _RZ_PI.T @ (np.asarray(p_world, dtype=float) - self._origin)
@@ -199,9 +201,11 @@ class World:
         axis = h - e
         n = float(np.linalg.norm(axis))
         z = axis / n if n > 1e-9 else np.array([0.0, 0.0, 1.0])
-        # quaternion rotating +z onto the axis
-        cross = np.cross([0.0, 0.0, 1.0], z)
-        w = 1.0 + float(z[2])
+        # quaternion rotating +z onto the axis: (+z x axis, 1 + cos), the cross product
+        # written out in numpy's own order of operations (the same bits, without its cost)
+        z0, z1, z2 = (float(v) for v in z)
+        cross = [0.0 * z2 - 1.0 * z1, 1.0 * z0 - 0.0 * z2, 0.0 * z1 - 0.0 * z0]
+        w = 1.0 + z2
         quat = [0.0, 1.0, 0.0, 0.0] if w < 1e-9 else [*cross, w]
         qn = np.array(quat) / np.linalg.norm(quat)
         pb.resetBasePositionAndOrientation(
