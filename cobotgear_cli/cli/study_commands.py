@@ -139,10 +139,9 @@ def evaluate(
             f"resume: kept {kept} row(s) (same config_hash, evaluation.csv matching its "
             f"manifest), reran {len(df) - kept}"
         )
-    typer.echo(
-        f"{len(df)} rows in {out}/evaluation.csv, {wall:.1f} s "
-        f"({len(df) / wall:.2f} episodes/s with {workers} workers)"
-    )
+    ran = len(df) - int(df.attrs.get("kept", 0))
+    rate = f"{ran / wall:.2f} episodes/s with {workers} workers" if ran else "nothing to rerun"
+    typer.echo(f"{len(df)} rows in {out}/evaluation.csv, {wall:.1f} s ({rate})")
 
 
 @boundary
