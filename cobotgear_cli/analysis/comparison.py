@@ -79,3 +79,26 @@ def _pfl_columns(g: pd.DataFrame, n: int) -> dict[str, float]:
         "pfl_exceeded_rate": float(exceeded.mean()),
         "ssm_violation_mean_s": float(g["ssm_violation_s"].mean()),
     }
+
+
+def by_kind(df: pd.DataFrame) -> pd.DataFrame:
+    """Per episode kind (``episode_kind``, sorted) and controller (sorted): the
+    episodes, the robot-moving contact rate with its Wilson interval, the PFL-exceeded and
+    completed rates."""
+    rows = []
+    for (kind, name), g in df.groupby(["episode_kind", "controller"], sort=True):
+        n = len(g)
+        pfl = _pfl_columns(g, n)
+        rows.append(
+            {
+                "episode_kind": kind,
+                "controller": name,
+                "episodes": n,
+                "moving_contact_rate": pfl["moving_contact_rate"],
+                "moving_contact_ci_low": pfl["moving_contact_ci_low"],
+                "moving_contact_ci_high": pfl["moving_contact_ci_high"],
+                "pfl_exceeded_rate": pfl["pfl_exceeded_rate"],
+                "completed_rate": float(g["completed"].mean()),
+            }
+        )
+    return pd.DataFrame(rows)

@@ -7,7 +7,23 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from cobotgear_cli.report.common import plt, save_figure
+from cobotgear_cli.analysis.comparison import MODES, by_kind, comparison
+from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text
+from cobotgear_cli.report.common import plt, read_csv, save_figure
+
+#: the evaluation.csv columns the redraw needs
+REDRAW_COLUMNS = (
+    "controller",
+    "episode_kind",
+    "collisions",
+    "min_clearance_m",
+    "completed",
+    "overhead_s",
+    "path_length_m",
+    "rms_jerk_mps3",
+    "free_drive_entries",
+    *(f"time_{m}_s" for m in MODES),
+)
 
 
 def comparison_markdown(cmp: pd.DataFrame) -> str:
@@ -39,6 +55,42 @@ def comparison_markdown(cmp: pd.DataFrame) -> str:
             f"{r['free_drive_entries_mean']:.2f} |"
         )
     return "\n".join(lines) + "\n"
+
+
+def kinds_markdown(kinds: pd.DataFrame) -> str:
+    """One row per episode kind, one column per controller: the robot-moving contact rate,
+    then the PFL-exceeded rate."""
+    names = list(dict.fromkeys(kinds["controller"]))
+    head = ["episode kind", "episodes", *names]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for kind, g in kinds.groupby("episode_kind", sort=False):
+        by = {r["controller"]: r for _, r in g.iterrows()}
+        cells = [
+            f"{by[c]['moving_contact_rate']:.2f} / {by[c]['pfl_exceeded_rate']:.2f}"
+            if c in by
+            else "-"
+            for c in names
+        ]
+        lines.append(f"| {kind} | {int(g['episodes'].max())} | " + " | ".join(cells) + " |")
+    note = "\nEach cell: robot-moving contact rate / PFL-exceeded rate of that kind.\n"
+    return "\n".join(lines) + "\n" + note
+
+
+def write_kinds(out: Path, df: pd.DataFrame) -> pd.DataFrame:
+    """``kinds.csv`` and ``kinds.md``: the rates per episode kind and controller."""
+    kinds = by_kind(df)
+    atomic_write_csv(out / "kinds.csv", kinds)
+    atomic_write_text(out / "kinds.md", kinds_markdown(kinds))
+    return kinds
+
+
+def redraw_evaluation(results_dir: Path) -> list[Path]:
+    """The figure and the per-kind tables of an evaluation directory from its
+    evaluation.csv alone (``cobotgear figures DIR``)."""
+    df = read_csv(results_dir / "evaluation.csv", REDRAW_COLUMNS)
+    write_kinds(results_dir, df)
+    drawn = draw_evaluation(df, comparison(df), results_dir)
+    return [*drawn, results_dir / "kinds.csv", results_dir / "kinds.md"]
 
 
 def draw_evaluation(df: pd.DataFrame, cmp: pd.DataFrame, out: Path) -> list[Path]:

@@ -13,6 +13,10 @@ from cobotgear_cli.report.xy_paths import draw_xy_paths
 
 def draw_all(results_dir: Path) -> list[Path]:
     """Every figure of a run, sweep or task directory, from its CSVs alone."""
+    if (results_dir / "evaluation.csv").is_file():
+        from cobotgear_cli.report.evaluation import redraw_evaluation
+
+        return redraw_evaluation(results_dir)
     if (results_dir / "grid.csv").is_file():
         from cobotgear_cli.report.pareto import redraw_grid
 

@@ -88,9 +88,11 @@ small run, sized for `make reproduce-figures`; the 500-episode runs are below.
 {md}"""
 
 
-def long_evaluation(name: str, comparison_md: str, record: dict) -> str:
+def long_evaluation(name: str, comparison_md: str, record: dict, kinds_md: str = "") -> str:
     """The section of one long evaluation folder ``name`` (``results/evaluation-500*``):
-    the command that made it, its wall time and cores (its ``run.json``), its table."""
+    the command that made it, its wall time and cores (its ``run.json``), its table and,
+    when there is one, its per-kind table (``kinds.md``)."""
+    kinds = f"\nBy episode kind (`{name}/kinds.md`):\n\n{kinds_md.strip()}\n" if kinds_md else ""
     return f"""
 ### `{name}`
 
@@ -99,7 +101,7 @@ Made with `{record["command"]}` in {record["wall_time_s"]:.0f} s of wall time wi
 the table is its `comparison.md`.
 
 {comparison_md.strip()}
-"""
+{kinds}"""
 
 
 def _long_evaluations(sections: tuple[str, ...]) -> str:

@@ -295,12 +295,13 @@ def _write_tables(
     report: bool,
     meta: dict[str, Any],
 ) -> None:
-    from cobotgear_cli.report.evaluation import comparison_markdown, draw_evaluation
+    from cobotgear_cli.report.evaluation import comparison_markdown, draw_evaluation, write_kinds
 
     write_rows(out / "evaluation.csv", df)
     cmp = comparison(df)
     atomic_write_csv(out / "comparison.csv", cmp)
     atomic_write_text(out / "comparison.md", comparison_markdown(cmp))
+    write_kinds(out, df)
     write_json(
         out / "evaluation.json",
         {

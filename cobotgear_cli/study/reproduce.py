@@ -122,7 +122,9 @@ def long_evaluations(out: Path) -> tuple[str, ...]:
         md, record = d / "comparison.md", d / "run.json"
         if md.is_file() and record.is_file():
             data = json.loads(record.read_text(encoding="utf-8"))
-            sections.append(long_evaluation(d.name, md.read_text(encoding="utf-8"), data))
+            kinds = d / "kinds.md"
+            extra = kinds.read_text(encoding="utf-8") if kinds.is_file() else ""
+            sections.append(long_evaluation(d.name, md.read_text(encoding="utf-8"), data, extra))
     return tuple(sections)
 
 
