@@ -82,11 +82,11 @@ def _pfl_columns(g: pd.DataFrame, n: int) -> dict[str, float]:
 
 
 def by_kind(df: pd.DataFrame) -> pd.DataFrame:
-    """Per episode kind (``episode_kind``, sorted) and controller (sorted): the
+    """Per episode kind (``episode_kind``, sorted) and controller (in the table's order): the
     episodes, the robot-moving contact rate with its Wilson interval, the PFL-exceeded and
     completed rates."""
     rows = []
-    for (kind, name), g in df.groupby(["episode_kind", "controller"], sort=True):
+    for (kind, name), g in df.groupby(["episode_kind", "controller"], sort=False):
         n = len(g)
         pfl = _pfl_columns(g, n)
         rows.append(
@@ -101,4 +101,4 @@ def by_kind(df: pd.DataFrame) -> pd.DataFrame:
                 "completed_rate": float(g["completed"].mean()),
             }
         )
-    return pd.DataFrame(rows)
+    return pd.DataFrame(rows).sort_values("episode_kind", kind="stable", ignore_index=True)
