@@ -74,6 +74,35 @@ def _pose(raw: tuple) -> Pose:
     return np.array(pos), rot
 
 
+def _minimal_rotation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The rotation by the smallest angle that takes unit vector ``a`` to ``b`` (Rodrigues;
+    the identity for a half turn, which no body makes in one physics step)."""
+    k = np.cross(a, b)
+    c = float(a @ b)
+    if c <= -1.0 + 1e-12:
+        return np.eye(3)
+    kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + kx + kx @ kx / (1.0 + c)
+
+
+def surface_point_velocity(p: np.ndarray, now: Pose, pre: Pose, dt_s: float) -> np.ndarray:
+    """Velocity (m/s) of the surface point at ``p`` of a human body (a sphere, or a capsule
+    along its pose's z column) from its pose ``now`` and ``dt_s`` earlier: the point at the
+    same axial coordinate and radial offset, carried by the axis' translation and swing.
+
+    The bodies are symmetric about their axis, so a turn about it moves no surface: it is
+    left out. A capsule's orientation is built from +z (``sim/body.py``), and near -z (a
+    torso from chest to pelvis) a tilt of a degree turns it about its axis by a large
+    angle; the material point of the pose would then move 0.3 m in a step (a closing speed
+    of 54 m/s at a torso contact that moved at 1 m/s)."""
+    (x1, r1), (x0, r0) = now, pre
+    a1, a0 = r1[:, 2], r0[:, 2]
+    d = p - x1
+    s = float(d @ a1)
+    p0 = x0 + s * a0 + _minimal_rotation(a1, a0) @ (d - s * a1)
+    return (p - p0) / dt_s
+
+
 class ContactMonitor:
     """Contact events and SSM violation time of one episode."""
 
@@ -157,14 +186,11 @@ class ContactMonitor:
     def _human_point_velocity(
         self, body: int, p: np.ndarray, pre: _Observation, now: _Observation
     ) -> np.ndarray:
-        """Velocity of the body's material point at ``p`` (m/s, world), by the body's pose
+        """Velocity of the body's surface point at ``p`` (m/s, world), by the body's pose
         now and one step earlier (zero without an earlier pose)."""
         if pre is now or body not in pre.poses:
             return np.zeros(3)
-        x1, r1 = _pose(now.poses[body])
-        x0, r0 = _pose(pre.poses[body])
-        p0 = x0 + r0 @ (r1.T @ (p - x1))
-        return (p - p0) / self.dt
+        return surface_point_velocity(p, _pose(now.poses[body]), _pose(pre.poses[body]), self.dt)
 
     def _close(self, key: tuple[int, int]) -> None:
         ev = self._open.pop(key)
