@@ -74,6 +74,8 @@ class RunSummary:
     max_contact_energy_j: float = 0.0
     pfl_exceeded: bool = False
     ssm_violation_s: float = 0.0
+    #: time in mode ``ssm_slow`` (s): ``ssm``, ``ssm-iso13855`` and ``cobotgear-ssm`` slowing
+    time_ssm_slow_s: float = 0.0
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -173,6 +175,7 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         max_contact_energy_j=round(pfl.max_contact_energy_j, 9),
         pfl_exceeded=pfl.pfl_exceeded,
         ssm_violation_s=outcome.ssm_violation_s,
+        time_ssm_slow_s=round(count[Mode.SSM_SLOW] * period, 9),
     )
 
 

@@ -25,6 +25,9 @@ from cobotgear_cli.report.traces import (
 
 AVOID_COLOUR = "tab:orange"
 FREE_COLOUR = "tab:blue"
+SLOW_COLOUR = "tab:brown"  # ssm_slow: an SSM factor below 1 (ssm, cobotgear-ssm)
+STOP_COLOUR = "tab:gray"  # protective_stop
+SHADES = "orange = avoidance, blue = free drive, brown = SSM slowing, grey = protective stop"
 BASELINE_COLOUR = "tab:orange"
 HUMAN_COLOUR = "tab:green"
 
@@ -48,8 +51,13 @@ def mode_spans(trace: pd.DataFrame, modes: tuple[str, ...]) -> list[tuple[float,
 def _shade(ax, trace: pd.DataFrame) -> None:
     for a, b in mode_spans(trace, ("avoid_type1", "avoid_type2")):
         ax.axvspan(a, b, color=AVOID_COLOUR, alpha=0.25, lw=0)
-    for a, b in mode_spans(trace, ("free_drive",)):
-        ax.axvspan(a, b, color=FREE_COLOUR, alpha=0.25, lw=0)
+    for mode, colour in (
+        ("free_drive", FREE_COLOUR),
+        ("ssm_slow", SLOW_COLOUR),
+        ("protective_stop", STOP_COLOUR),
+    ):
+        for a, b in mode_spans(trace, (mode,)):
+            ax.axvspan(a, b, color=colour, alpha=0.25, lw=0)
 
 
 def _load(results_dir: Path, row: pd.Series) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -146,9 +154,7 @@ def draw_triangle(results_dir: Path, summary: pd.DataFrame) -> list[Path]:
         ax.set_ylim(0, min(1.0, float(tr["d_ro"].max()) * 1.05))
         ax.set_xlabel("t (s)")
         ax.set_ylabel("d_RO (m)")
-        ax.set_title(
-            "d_RO timeline (Fig. 8 equivalent): orange = avoidance, blue = free drive", fontsize=9
-        )
+        ax.set_title(f"d_RO timeline (Fig. 8 equivalent): {SHADES}", fontsize=9)
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
         ax.grid(alpha=0.3)
         out += save_figure(fig, results_dir / "figures", f"fig8_timeline_{rid}")
@@ -178,8 +184,7 @@ def draw_pick_and_place(results_dir: Path, summary: pd.DataFrame) -> list[Path]:
             ax.legend(fontsize=7, loc="upper right")
         axes[1].set_xlabel("t (s)")
         fig.suptitle(
-            f"Pick and place: TCP vs time (Fig. 10 equivalent), {rid}; orange = "
-            "avoidance, blue = free drive",
+            f"Pick and place: TCP vs time (Fig. 10 equivalent), {rid}; {SHADES}",
             fontsize=10,
         )
         out += save_figure(fig, results_dir / "figures", f"fig10_tcp_xyz_{rid}")

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from cobotgear_cli.analysis.metrics import summarize
 from cobotgear_cli.config import load_config
 from cobotgear_cli.controller import ControllerParams
 from cobotgear_cli.controller.registry import make_controller
@@ -41,6 +42,9 @@ def test_ssm_stops_short_of_a_resting_hand_and_passes_one_beside_the_path():
         axis=1,
     )
     assert not blocked.progress.reached_goal and blocked.contacts.events == 0
+    slow = summarize(blocked, "none").time_ssm_slow_s  # summary.csv's column
+    ticks = sum(m == "ssm_slow" for m in blocked.tick_modes)
+    assert slow > 1.0 and slow == pytest.approx(ticks * cfg.sim.control_period_s)
     # it stops within a control period's travel (0.2 m/s * 0.1 s) of S_p, not before 10 cm
     assert s_p - 0.02 < sep.min() - p.ssm_separation_offset_m < 0.1
     free, _ = run("ssm", "beside_path")
@@ -48,6 +52,7 @@ def test_ssm_stops_short_of_a_resting_hand_and_passes_one_beside_the_path():
     # negative control: the ISO 13855 version (S_h >= 1.04 m) does not even start
     still, _ = run("ssm-iso13855", "beside_path")
     assert not still.progress.reached_goal
+    assert summarize(free, "none").time_ssm_slow_s < slow  # control: it passes, less slowed
 
 
 def test_point_jacobians_only_for_the_controller_that_asks():
