@@ -65,7 +65,7 @@ def comparison(df: pd.DataFrame) -> pd.DataFrame:
 def _pfl_columns(g: pd.DataFrame, n: int) -> dict[str, float]:
     """Robot-moving contacts (rate, Wilson interval), PFL-exceeded rate, SSM violation time;
     NaN for an evaluation.csv written before these columns existed."""
-    if "robot_moving_contacts" not in g:
+    if not {"robot_moving_contacts", "pfl_exceeded", "ssm_violation_s"} <= set(g.columns):
         nan = float("nan")
         keys = ("moving_contact_rate", "moving_contact_ci_low", "moving_contact_ci_high")
         return dict.fromkeys((*keys, "pfl_exceeded_rate", "ssm_violation_mean_s"), nan)

@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 
 from cobotgear_cli.analysis.comparison import MODES, by_kind, comparison
+from cobotgear_cli.errors import InputFileError
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text
 from cobotgear_cli.report.common import plt, read_csv, save_figure
 
@@ -57,6 +58,11 @@ def comparison_markdown(cmp: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+#: columns that evaluations before the contact classification did not have (their rates
+#: are then NaN); all three or none
+NEWER_COLUMNS = ("robot_moving_contacts", "pfl_exceeded", "ssm_violation_s")
+
+
 def kinds_markdown(kinds: pd.DataFrame) -> str:
     """One row per episode kind, one column per controller: the robot-moving contact rate,
     then the PFL-exceeded rate."""
@@ -87,7 +93,22 @@ def write_kinds(out: Path, df: pd.DataFrame) -> pd.DataFrame:
 def redraw_evaluation(results_dir: Path) -> list[Path]:
     """The figure and the per-kind tables of an evaluation directory from its
     evaluation.csv alone (``cobotgear figures DIR``)."""
-    df = read_csv(results_dir / "evaluation.csv", REDRAW_COLUMNS)
+    path = results_dir / "evaluation.csv"
+    df = read_csv(path, REDRAW_COLUMNS)
+    for col in (*REDRAW_COLUMNS[2:], *NEWER_COLUMNS):
+        if col in df and col not in ("completed", "pfl_exceeded"):
+            bad = pd.to_numeric(df[col], errors="coerce").isna() & df[col].notna()
+            if bad.any():
+                raise InputFileError(
+                    f"{path}: column {col} has a non-number in row {bad.idxmax() + 2}"
+                )
+    present = [c for c in NEWER_COLUMNS if c in df]
+    if 0 < len(present) < len(NEWER_COLUMNS):
+        missing = ", ".join(c for c in NEWER_COLUMNS if c not in df)
+        raise InputFileError(f"{path}: missing column(s) {missing}")
+    for col in ("completed", "pfl_exceeded") if present else ("completed",):
+        if not df[col].astype(str).str.lower().isin(("true", "false", "1", "0")).all():
+            raise InputFileError(f"{path}: column {col} must be True or False")
     write_kinds(results_dir, df)
     drawn = draw_evaluation(df, comparison(df), results_dir)
     return [*drawn, results_dir / "kinds.csv", results_dir / "kinds.md"]

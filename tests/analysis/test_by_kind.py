@@ -61,5 +61,13 @@ def test_figures_redraws_an_evaluation_directory_from_its_csv(tmp_path):
     written = draw_all(tmp_path)
     assert tmp_path / "kinds.md" in written and (tmp_path / "figures" / "evaluation.png").is_file()
     df.drop(columns=["episode_kind"]).to_csv(tmp_path / "evaluation.csv", index=False)
-    with pytest.raises(InputFileError, match="episode_kind"):  # negative control
+    with pytest.raises(InputFileError, match="episode_kind"):  # negative controls
+        draw_all(tmp_path)
+    df.drop(columns=["pfl_exceeded"]).to_csv(tmp_path / "evaluation.csv", index=False)
+    with pytest.raises(InputFileError, match=r"missing column\(s\) pfl_exceeded"):
+        draw_all(tmp_path)
+    bad = df.astype({"min_clearance_m": object})
+    bad.loc[1, "min_clearance_m"] = "abc"
+    bad.to_csv(tmp_path / "evaluation.csv", index=False)
+    with pytest.raises(InputFileError, match="min_clearance_m has a non-number in row 3"):
         draw_all(tmp_path)
