@@ -103,7 +103,9 @@ def evaluate(
     from cobotgear_cli.study.episodes import check_distribution, check_tracked
     from cobotgear_cli.study.evaluate import check_episodes
     from cobotgear_cli.study.evaluate import evaluate as run_evaluation
+    from cobotgear_cli.study.executor import check_scheduler
     from cobotgear_cli.study.grid import check_grid, parse_grid, run_grid
+    from cobotgear_cli.study.outdir import check_owner
 
     check_distribution(distribution)  # before the progress bar: one line on bad input
     points = check_tracked(tracked)
@@ -113,6 +115,10 @@ def evaluate(
         check_grid(task, episodes, names, cells)  # refuse bad cells before the progress bar
     values = [c.values for c in cells.cells()] if cells else [()]
     check_episodes(task, episodes, names, values, seed, distribution, points)
+    if scheduler:
+        check_scheduler(scheduler)
+    if not cells:
+        check_owner(out, None)  # again under the lock; here so that it refuses before the bar
     check_out(out)
     t0 = time.perf_counter()
     total = episodes * len(names) * (cells.size if cells else 1)

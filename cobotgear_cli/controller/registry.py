@@ -3,6 +3,7 @@ and a line here; ``controller.kind`` is validated against this list (config/sche
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Callable
 
 from cobotgear_cli.controller.arm import CobotGearArmController, CobotGearSsmController
@@ -53,8 +54,10 @@ CONTROLLER_NAMES: tuple[str, ...] = tuple(CONTROLLERS)
 def check_name(kind: str) -> str:
     """``kind`` if it names a controller, else ValueError listing the valid names."""
     if kind not in CONTROLLERS:
+        near = difflib.get_close_matches(kind, CONTROLLER_NAMES, n=1)
+        hint = f" (did you mean {near[0]!r}?)" if near else ""
         raise ValueError(
-            f"controller.kind {kind!r} is not a controller; choose from "
+            f"controller.kind {kind!r} is not a controller{hint}; choose from "
             f"{', '.join(CONTROLLER_NAMES)}"
         )
     return kind

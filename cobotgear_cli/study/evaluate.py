@@ -57,6 +57,9 @@ def check_request(task: str, episodes: int, controllers: tuple[str, ...]) -> Non
         raise ConfigError(
             f"evaluation controllers: unknown {bad}; choose from {', '.join(CONTROLLER_NAMES)}"
         )
+    twice = sorted({c for c in controllers if controllers.count(c) > 1})
+    if twice:
+        raise ConfigError(f"evaluation controllers: {', '.join(twice)} given twice")
     if episodes < 1:
         raise ConfigError("evaluation episodes: must be at least 1")
 
@@ -143,7 +146,15 @@ def check_episodes(
     for cell in cells:
         first = episode_jobs(task, 1, controllers, seed, cell, distribution, tracked)
         for job in first:
-            cfg = episode_config(job)
+            try:
+                cfg = episode_config(job)
+            except ConfigError as exc:  # name the options, not the config's inner key path
+                if tuple(tracked) == DEFAULT_TRACKED:
+                    raise
+                why = str(exc).split(": key 'human': ")[-1]
+                raise ConfigError(
+                    f"--tracked {','.join(tracked)} with --distribution {distribution}: {why}"
+                ) from None
             human_motion(cfg, cfg.human.scenarios()[0], job.seed)
 
 

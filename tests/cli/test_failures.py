@@ -61,6 +61,24 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, args, needle):
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["--tracked", "hand,knee"], "--tracked 'knee' is not a trackable point"),
+        (["--tracked", "elbow"], "--tracked must include hand"),
+        (["--tracked", "hand,hand"], "a point is listed twice"),
+        (["--tracked", "hand,head", "--distribution", "legacy"], "--tracked hand,head with"),
+        (["--controllers", "none,none"], "none given twice"),
+        (["--scheduler", "foo"], "foo"),
+    ],
+)
+def test_bad_evaluation_is_refused_before_any_progress_line(tmp_path, args, needle):
+    r = cli("evaluate", "--episodes", "1", "--controllers", "none", *args, "--out", str(tmp_path))
+    assert_clean_failure(r, needle)
+    assert not any(ln.startswith("episodes:") for ln in r.stderr.splitlines()), r.stderr
+    assert not any(tmp_path.iterdir())
+
+
 def test_out_an_existing_file(tmp_path):
     f = tmp_path / "afile"
     f.write_text("x")
