@@ -190,7 +190,11 @@ def sweep(
 
 
 @boundary
-def figures(results_dir: Annotated[Path, typer.Argument(help="a run or sweep output dir")]) -> None:
+def figures(
+    results_dir: Annotated[
+        Path, typer.Argument(help="a run, sweep, task, geometry, evaluation or grid output dir")
+    ],
+) -> None:
     """Redraw the figures of RESULTS_DIR from its CSVs, without simulating."""
     from cobotgear_cli.report.figures import draw_all
 

@@ -44,7 +44,7 @@ from cobotgear_cli.study.lock import output_lock
 from cobotgear_cli.study.manifest import write_manifest
 from cobotgear_cli.study.nominal import nominal_task_time
 from cobotgear_cli.study.outdir import check_owner, move_stale, stale_dest, stale_figures
-from cobotgear_cli.study.resume import EVAL_MANIFEST, finished_episode_rows
+from cobotgear_cli.study.resume import EVAL_MANIFEST, finished_episode_rows, why_not_resumable
 
 TASKS = ("triangle", "pick-and-place")
 
@@ -77,6 +77,7 @@ class _CellRows:
         wanted = {(j.episode, j.controller): episode_hash(j) for j in jobs} if resume else {}
         self.done = finished_episode_rows(self.path, wanted) if resume else {}
         self.kept = len(self.done)
+        self.why = why_not_resumable(self.path) if resume and not self.kept else None
         self.order = {(j.episode, j.controller): k for k, j in enumerate(jobs)}
         self.todo = [j for j in jobs if (j.episode, j.controller) not in self.done]
         self.base = float("nan")
@@ -251,7 +252,8 @@ def _evaluate_locked(
         meta: dict[str, Any] = {"distribution": distribution, "tracked_points": list(tracked)}
         meta |= {"cell": dict(cell)} if cell else {}
         _write_tables(out, df, task, episodes, controllers, seed, run.base, report, meta)
-        if not cell:  # how this invocation ran (untracked but for the long evaluations)
+        if not cell and (len(df) > run.kept or not (out / RUN_RECORD).is_file()):
+            # how the last invocation that ran rows ran (untracked but for the long ones)
             line = command_line(task, episodes, controllers, seed, workers, out, distribution)
             if tuple(tracked) != DEFAULT_TRACKED:
                 line += f" --tracked {','.join(tracked)}"
@@ -259,6 +261,7 @@ def _evaluate_locked(
             record |= {"workers": workers, "cpu_count": os.cpu_count() or 1}
             write_json(out / RUN_RECORD, record | {"rows_run": len(df) - run.kept})
         df.attrs["kept"] = run.kept
+        df.attrs["why"] = run.why
         frames.append(df)
     return frames
 

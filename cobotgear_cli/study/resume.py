@@ -63,6 +63,19 @@ def finished_summary_rows(out_dir: Path, wanted: Mapping[str, str]) -> dict[str,
     return rows
 
 
+def why_not_resumable(path: Path) -> str | None:
+    """Why no row of the ``evaluation.csv`` at ``path`` can be kept, or None when rows can
+    (those of the same config_hash)."""
+    if not path.is_file():
+        return f"no {path.name} yet"
+    manifest = verified(path.parent / EVAL_MANIFEST, (path.name,))
+    if manifest is None:
+        return f"{EVAL_MANIFEST} is missing or does not match {path.name}"
+    if manifest.get("code_sha256") != code_sha256():
+        return "the rows were written by other code (the manifest's code digest differs)"
+    return None
+
+
 def finished_episode_rows(
     path: Path, wanted: Mapping[tuple[int, str], str]
 ) -> dict[Hashable, dict]:

@@ -64,7 +64,9 @@ def test_resume_keeps_only_rows_of_the_same_identity_in_an_intact_file(tmp_path)
     assert record["command"].startswith("cobotgear evaluate --task triangle --episodes 1 ")
     same = evaluate("triangle", 1, CTRLS, out, seed=1, workers=1, resume=True, report=False)
     assert same.attrs["kept"] == 2  # control
-    assert json.loads((out / "run.json").read_text())["rows_run"] == 0  # this invocation's
+    # a resume that ran nothing keeps the record of the run that made the rows
+    assert json.loads((out / "run.json").read_text()) == record
+    assert same.attrs["why"] is None
     other = evaluate("triangle", 1, CTRLS, out, seed=2, workers=1, resume=True, report=False)
     assert other.attrs["kept"] == 0 and set(other["seed"]) != set(first["seed"])
     fewer = evaluate("triangle", 1, ("none",), out, seed=2, workers=1, resume=True, report=False)
@@ -75,6 +77,7 @@ def test_resume_keeps_only_rows_of_the_same_identity_in_an_intact_file(tmp_path)
     edited.to_csv(csv, index=False)
     again = evaluate("triangle", 1, ("none",), out, seed=2, workers=1, resume=True, report=False)
     assert again.attrs["kept"] == 0
+    assert "does not match evaluation.csv" in again.attrs["why"]  # it says why
 
 
 def test_dask_local_cluster_gives_the_same_csv(tmp_path):
