@@ -55,7 +55,8 @@ class ClipTable:
     ``points[k, i]`` is point ``POSE_POINTS[i]`` at ``t[k]``; ``cyclic`` is the file's
     ``"Loop": "wrap"``; ``root0`` and ``heading0_rad`` are the root's floor point and
     heading at the first frame; ``cycle_shift`` the root's horizontal displacement over
-    the clip."""
+    the clip (a cyclic clip's next cycle starts shifted by it; ``close_cycle`` makes its
+    last frame the first one shifted)."""
 
     name: str
     t: np.ndarray
@@ -105,14 +106,10 @@ def clip_table(name: str, arm: str = "right") -> ClipTable:
                 flags=pb.URDF_MAINTAIN_LINK_ORDER,
                 physicsClientId=c,
             )
-        ts, pts = _sample(c, body, frames, arm)
+        ts, pts = _sample(c, body, close_cycle(frames, arm) if cyclic else frames, arm)
     finally:
         pb.disconnect(c)
     root0 = _Y_UP_TO_Z_UP @ frames[0, 1:4]
-    fwd = (
-        _Y_UP_TO_Z_UP
-        @ np.array(pb.getMatrixFromQuaternion(_xyzw(list(frames[0, 4:8])))).reshape(3, 3)[:, 0]
-    )
     shift = _Y_UP_TO_Z_UP @ (frames[-1, 1:4] - frames[0, 1:4])
     return ClipTable(
         name,
@@ -120,9 +117,51 @@ def clip_table(name: str, arm: str = "right") -> ClipTable:
         pts,
         cyclic,
         np.array([root0[0], root0[1], 0.0]),
-        math.atan2(fwd[1], fwd[0]),
+        _heading(frames[0]),
         np.array([shift[0], shift[1], 0.0]),
     )
+
+
+#: how long before its end a cyclic clip eases into its first frame's pose (s)
+CLOSE_S = 0.25
+
+
+def close_cycle(frames: np.ndarray, arm: str, ease_s: float = CLOSE_S) -> np.ndarray:
+    """The frames of a cyclic clip whose last ``ease_s`` ease into the first frame's pose:
+    the chest, neck and arm joints and the root's orientation slerp to the first frame's,
+    the root's height lerps to it (smoothstep weight), so that the last frame is the first
+    one shifted by the clip's root displacement and cycle n + 1 starts where cycle n ends.
+    The DeepMimic files do not close: the walk's last frame differs from its first by 0.24
+    in a quaternion component and its hand by 8.6 cm from the root (a jump of 20 m/s at
+    every wrap in a 240 Hz step), the spinkick's by 0.84 and 35 cm. The root's heading is
+    eased back too, so that a walk stays on its line (its heading differs by 6.9 deg at
+    the last frame, a phase of the gait rather than a turn)."""
+    out = frames.copy()
+    t = np.concatenate([[0.0], np.cumsum(frames[:-1, 0])])
+    d = float(t[-1])
+    first = frames[0]
+    quats = [4, CHEST_Q, NECK_Q, SHOULDER_Q[arm]]  # root, chest, neck, shoulder (w first)
+    for k in range(len(frames)):
+        x = min((t[k] - (d - ease_s)) / ease_s, 1.0)
+        if x <= 0.0:
+            continue
+        w = x * x * (3.0 - 2.0 * x)
+        f = out[k]
+        for off in quats:
+            q = pb.getQuaternionSlerp(
+                _xyzw(list(f[off : off + 4])), _xyzw(list(first[off : off + 4])), w
+            )
+            f[off : off + 4] = [q[3], q[0], q[1], q[2]]
+        f[ELBOW_A[arm]] += w * (first[ELBOW_A[arm]] - f[ELBOW_A[arm]])
+        f[2] += w * (first[2] - f[2])  # the root's height (y up)
+    return out
+
+
+def _heading(frame: np.ndarray) -> float:
+    """The root's heading (rad, about z up) in a frame: its forward (x) axis, z-up."""
+    rot = np.array(pb.getMatrixFromQuaternion(_xyzw(list(frame[4:8])))).reshape(3, 3)
+    fwd = _Y_UP_TO_Z_UP @ rot[:, 0]
+    return math.atan2(fwd[1], fwd[0])
 
 
 @contextlib.contextmanager

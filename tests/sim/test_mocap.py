@@ -125,3 +125,51 @@ def test_the_left_arm_is_on_the_other_side():
     left = MocapMotion(MocapConfig(clip="walk", arm="left", placement=place), FLOOR_Z).pose_at(0.0)
     assert right.shoulder[0] < -0.1 and left.shoulder[0] > 0.1  # facing -y: right is -x
     assert np.allclose(right.head, left.head)  # the same body
+
+
+CYCLIC = [n for n in clip_names() if read_frames(n)[1]]
+
+
+@pytest.mark.parametrize("clip", CYCLIC)
+def test_a_cyclic_clip_crosses_its_wrap_without_a_jump(clip):
+    """Every point's step across the wrap is no larger than its steps just before it (a
+    240 Hz step: a jump there is a speed no person has)."""
+    m = MocapMotion(MocapConfig(clip=clip), FLOOR_Z)
+    d, dt = m.table.duration_s, 1.0 / 240.0
+    before = max(
+        float(np.linalg.norm(m.pose_at(d - k * dt).point(p) - m.pose_at(d - (k + 1) * dt).point(p)))
+        for k in range(1, 12)
+        for p in ("hand", "elbow", "head", "chest", "pelvis")
+    )
+    across = max(
+        float(np.linalg.norm(m.pose_at(d + 1e-9).point(p) - m.pose_at(d - dt).point(p)))
+        for p in ("hand", "elbow", "head", "chest", "pelvis")
+    )
+    assert across <= 2.0 * before + 1e-3
+
+
+def test_the_files_do_not_close_their_cycles_and_close_cycle_does():
+    """The negative control of the test above: the walk's raw last frame is not its first
+    (its hand jumped 8.6 cm at every wrap), the eased one is."""
+    frames, cyclic = read_frames("walk")
+    assert cyclic
+    joints = slice(8, None)
+    assert np.abs(frames[-1, joints] - frames[0, joints]).max() > 0.2
+    closed = mocap.close_cycle(frames, "right")
+    for off in (4, mocap.CHEST_Q, mocap.NECK_Q, mocap.SHOULDER_Q["right"]):
+        q, q0 = closed[-1, off : off + 4], frames[0, off : off + 4]
+        assert min(np.abs(q - q0).max(), np.abs(q + q0).max()) < 1e-6  # the same rotation
+    assert np.allclose(closed[: len(frames) // 2], frames[: len(frames) // 2])  # untouched
+
+
+def test_negative_control_without_closing_the_walk_jumps_at_its_wrap(monkeypatch):
+    monkeypatch.setattr(mocap, "close_cycle", lambda frames, arm, ease_s=0.25: frames)
+    clip_table.cache_clear()
+    try:
+        m = MocapMotion(MocapConfig(clip="walk"), FLOOR_Z)
+        d, dt = m.table.duration_s, 1.0 / 240.0
+        across = np.linalg.norm(m.pose_at(d + 1e-9).hand - m.pose_at(d - dt).hand)
+        before = np.linalg.norm(m.pose_at(d - dt).hand - m.pose_at(d - 2 * dt).hand)
+        assert across > 0.05 and across > 5.0 * before  # 8.6 cm in one step: 20 m/s
+    finally:
+        clip_table.cache_clear()
