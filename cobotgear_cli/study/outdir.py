@@ -28,11 +28,17 @@ def _describe(experiment: str, sweep: str) -> str:
     return f"{experiment} {'sweep ' + sweep if sweep != 'none' else 'run'}"
 
 
+#: the file only the root of a ``cobotgear reproduce`` output holds
+REPRODUCE_MARK = "claims.csv"
+
+
 def check_owner(out: Path, experiment: str | None, sweep: str = "none") -> None:
     """Refuse ``out`` when it holds another command's results; ``experiment=None`` is
     ``evaluate``."""
     mine = "evaluate" if experiment is None else _describe(experiment, sweep)
     theirs = None
+    if (out / REPRODUCE_MARK).is_file():  # the root of a `cobotgear reproduce --out`
+        theirs = "reproduce"
     if experiment is not None and (out / "evaluation.json").is_file():
         theirs = "evaluate"
     meta = out / "experiment.json"

@@ -32,6 +32,14 @@ def test_a_folder_belongs_to_one_command(tmp_path):
         check_owner(ev, "triangle")
 
 
+def test_the_root_of_a_reproduce_output_belongs_to_reproduce(tmp_path):
+    check_owner(tmp_path, "triangle")  # control: an empty folder
+    (tmp_path / "claims.csv").write_text("claim,holds\n")
+    for experiment in ("triangle", None):
+        with pytest.raises(OutputConflict, match="holds the results of 'reproduce'"):
+            check_owner(tmp_path, experiment)
+
+
 def test_stale_entries_move_with_their_relative_paths(tmp_path):
     for name in ("keep", "old", ".tmp-x.1"):
         (tmp_path / "runs" / name).mkdir(parents=True)
