@@ -139,11 +139,11 @@ def evaluate(
     stale = df.attrs.get("stale") or []
     if stale:
         typer.echo(f"moved {len(stale)} figure(s) it no longer draws to {stale[0].parent.parent}/")
+    kept = int(df.attrs.get("kept", 0))
     if resume:
-        kept = int(df.attrs.get("kept", 0))
         why = df.attrs.get("why") or "same config_hash, evaluation.csv matching its manifest"
         typer.echo(f"resume: kept {kept} row(s) ({why}), reran {len(df) - kept}")
-    ran = len(df) - int(df.attrs.get("kept", 0))
+    ran = len(df) - kept
     rate = f"{ran / wall:.2f} episodes/s with {workers} workers" if ran else "nothing to rerun"
     typer.echo(f"{len(df)} rows in {out}/evaluation.csv, {wall:.1f} s ({rate})")
 

@@ -58,6 +58,9 @@ def comparison_markdown(cmp: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+#: the columns that are labels or True/False, not numbers
+LABEL_COLUMNS = ("controller", "episode_kind")
+BOOL_COLUMNS = ("completed", "pfl_exceeded")
 #: columns that evaluations before the contact classification did not have (their rates
 #: are then NaN); all three or none
 NEWER_COLUMNS = ("robot_moving_contacts", "pfl_exceeded", "ssm_violation_s")
@@ -95,8 +98,8 @@ def redraw_evaluation(results_dir: Path) -> list[Path]:
     evaluation.csv alone (``cobotgear figures DIR``)."""
     path = results_dir / "evaluation.csv"
     df = read_csv(path, REDRAW_COLUMNS)
-    for col in (*REDRAW_COLUMNS[2:], *NEWER_COLUMNS):
-        if col in df and col not in ("completed", "pfl_exceeded"):
+    for col in (*REDRAW_COLUMNS, *NEWER_COLUMNS):
+        if col in df and col not in (*LABEL_COLUMNS, *BOOL_COLUMNS):
             bad = pd.to_numeric(df[col], errors="coerce").isna() & df[col].notna()
             if bad.any():
                 raise InputFileError(
@@ -106,7 +109,7 @@ def redraw_evaluation(results_dir: Path) -> list[Path]:
     if 0 < len(present) < len(NEWER_COLUMNS):
         missing = ", ".join(c for c in NEWER_COLUMNS if c not in df)
         raise InputFileError(f"{path}: missing column(s) {missing}")
-    for col in ("completed", "pfl_exceeded") if present else ("completed",):
+    for col in (c for c in BOOL_COLUMNS if c in df):
         if not df[col].astype(str).str.lower().isin(("true", "false", "1", "0")).all():
             raise InputFileError(f"{path}: column {col} must be True or False")
     write_kinds(results_dir, df)

@@ -81,8 +81,7 @@ def finished_episode_rows(
 ) -> dict[Hashable, dict]:
     """Rows of an ``evaluation.csv`` by (episode, controller) that can be kept, for
     ``wanted`` ((episode, controller) -> config_hash)."""
-    manifest = verified(path.parent / EVAL_MANIFEST, (path.name,))
-    if manifest is None or manifest.get("code_sha256") != code_sha256():
+    if why_not_resumable(path) is not None:
         return {}
     try:
         df = pd.read_csv(path, dtype={"config_hash": str})
