@@ -7,6 +7,7 @@ import io
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
@@ -15,7 +16,15 @@ import pandas as pd
 from cobotgear_cli.errors import InputFileError
 from cobotgear_cli.outputs import atomic_write_bytes
 
-__all__ = ["SUMMARY_COLUMNS", "TRACE_COLUMNS", "plt", "read_csv", "save_figure"]
+__all__ = [
+    "SUMMARY_COLUMNS",
+    "SUMMARY_FINITE",
+    "SUMMARY_NUMERIC",
+    "TRACE_COLUMNS",
+    "plt",
+    "read_csv",
+    "save_figure",
+]
 
 SUMMARY_COLUMNS = (
     "run_id",
@@ -28,10 +37,39 @@ SUMMARY_COLUMNS = (
     "hand_y",
 )
 TRACE_COLUMNS = ("t", "mode", "tcp_x", "tcp_y", "goal_x", "goal_y")
+#: Summary columns a figure computes with: numbers in every row (a run's swept values).
+SUMMARY_FINITE = ("theta_obs_deg", "d_at_m")
+#: Summary columns that are numbers or blank (a moving hand has no one place).
+SUMMARY_NUMERIC = ("hand_x", "hand_y")
 
 
-def read_csv(path: Path, required: tuple[str, ...]) -> pd.DataFrame:
-    """Read a CSV the tool wrote; InputFileError names the file and what is wrong."""
+def _check_numbers(path: Path, df: pd.DataFrame, columns: tuple[str, ...], blank_ok: bool) -> None:
+    """InputFileError naming the first row of a column in ``columns`` that is not a number
+    (or, unless ``blank_ok``, is blank, NaN or infinite)."""
+    for col in columns:
+        if col not in df.columns:
+            continue
+        values = pd.to_numeric(df[col], errors="coerce")
+        bad = values.isna() & df[col].notna() if blank_ok else ~np.isfinite(values)
+        if bad.any():
+            row = int(np.flatnonzero(bad.to_numpy())[0])
+            what = "a number or blank" if blank_ok else "a finite number"
+            raise InputFileError(
+                f"{path}: column {col} must be {what} in every row; row {row + 1} holds "
+                f"{df[col].iloc[row]!r}"
+            )
+
+
+def read_csv(
+    path: Path,
+    required: tuple[str, ...],
+    finite: tuple[str, ...] = (),
+    numeric: tuple[str, ...] = (),
+) -> pd.DataFrame:
+    """Read a CSV the tool wrote; InputFileError names the file and what is wrong.
+
+    ``finite`` columns must hold a finite number in every row, ``numeric`` columns a
+    number or nothing (the figures compute with them)."""
     if not path.is_file():
         raise InputFileError(f"{path}: file not found")
     try:
@@ -43,6 +81,8 @@ def read_csv(path: Path, required: tuple[str, ...]) -> pd.DataFrame:
         raise InputFileError(f"{path}: missing column(s) {', '.join(missing)}")
     if df.empty:
         raise InputFileError(f"{path}: no rows")
+    _check_numbers(path, df, finite, blank_ok=False)
+    _check_numbers(path, df, numeric, blank_ok=True)
     return df
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from cobotgear_cli.errors import InputFileError
-from cobotgear_cli.report.common import SUMMARY_COLUMNS, read_csv
+from cobotgear_cli.report.common import SUMMARY_COLUMNS, SUMMARY_FINITE, SUMMARY_NUMERIC, read_csv
 from cobotgear_cli.report.geometry import draw_geometry
 from cobotgear_cli.report.task_figures import draw_task
 from cobotgear_cli.report.xy_paths import draw_xy_paths
@@ -22,7 +22,9 @@ def draw_all(results_dir: Path) -> list[Path]:
 
         return redraw_grid(results_dir)
     summary = (
-        read_csv(results_dir / "summary.csv", SUMMARY_COLUMNS) if results_dir.is_dir() else None
+        read_csv(results_dir / "summary.csv", SUMMARY_COLUMNS, SUMMARY_FINITE, SUMMARY_NUMERIC)
+        if results_dir.is_dir()
+        else None
     )
     if summary is None:
         raise InputFileError(f"{results_dir}: not a results directory")

@@ -13,7 +13,14 @@ import pandas as pd
 from matplotlib.patches import Circle
 
 from cobotgear_cli.errors import InputFileError
-from cobotgear_cli.report.common import SUMMARY_COLUMNS, plt, read_csv, save_figure
+from cobotgear_cli.report.common import (
+    SUMMARY_COLUMNS,
+    SUMMARY_FINITE,
+    SUMMARY_NUMERIC,
+    plt,
+    read_csv,
+    save_figure,
+)
 from cobotgear_cli.report.traces import RUN_END_COLUMNS, read_trace, recorded_end_s
 
 _TITLES = {
@@ -27,7 +34,9 @@ FIGURE_NAMES = {"theta_obs": "fig5_theta_obs", "d_at": "fig6_d_at", "none": "xy_
 def load_results(results_dir: Path) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
     if not results_dir.is_dir():
         raise InputFileError(f"{results_dir}: not a results directory")
-    summary = read_csv(results_dir / "summary.csv", SUMMARY_COLUMNS)
+    summary = read_csv(
+        results_dir / "summary.csv", SUMMARY_COLUMNS, SUMMARY_FINITE, SUMMARY_NUMERIC
+    )
     traces = {
         row["run_id"]: read_trace(
             results_dir / "runs" / str(row["run_id"]) / "trace.csv",
