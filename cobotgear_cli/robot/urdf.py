@@ -75,15 +75,32 @@ def tool_link_xml(offset: tuple[float, float, float], radius_m: float) -> str:
     )
 
 
+@lru_cache(maxsize=1)
+def cache_dir() -> Path:
+    """This user's folder for the written URDFs: ``cobotgear-urdf-<uid>`` in the temporary
+    directory, mode 0700. A folder of that name that another user owns, or that this user
+    cannot write, is never used: a private ``mkdtemp`` folder takes its place."""
+    uid = os.getuid()
+    path = Path(tempfile.gettempdir()) / f"cobotgear-urdf-{uid}"
+    try:
+        path.mkdir(mode=0o700, exist_ok=True)
+        st = path.lstat()
+        mine = path.is_dir() and not path.is_symlink() and st.st_uid == uid
+        if mine and os.access(path, os.R_OK | os.W_OK | os.X_OK):
+            return path
+    except OSError:
+        pass
+    return Path(tempfile.mkdtemp(prefix="cobotgear-urdf-"))
+
+
 def ur10_with_tool_urdf(offset: tuple[float, float, float], radius_m: float) -> Path:
     """example-robot-data's UR10 plus the tool link, written once per geometry into the
     temporary directory (mesh paths made absolute under ``share_dir``)."""
     text = ur10_urdf().read_text(encoding="utf-8").replace("package://", f"{share_dir()}/")
     patched = text.replace("</robot>", tool_link_xml(offset, radius_m) + "\n</robot>")
     key = hashlib.sha256(patched.encode()).hexdigest()[:16]
-    path = Path(tempfile.gettempdir()) / "cobotgear-urdf" / f"ur10_tool_{key}.urdf"
-    if not path.is_file():
-        path.parent.mkdir(parents=True, exist_ok=True)
+    path = cache_dir() / f"ur10_tool_{key}.urdf"
+    if not (path.is_file() and os.access(path, os.R_OK)):
         fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(patched)
