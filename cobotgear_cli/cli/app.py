@@ -10,6 +10,7 @@ from typer._click.exceptions import NoArgsIsHelpError
 from typer.exceptions import Abort, TyperException
 
 from cobotgear_cli import __version__
+from cobotgear_cli.cli.boundary import ignore_further_interrupts
 
 app = typer.Typer(
     name="cobotgear",
@@ -55,6 +56,7 @@ def main() -> None:
     try:
         rv = app(standalone_mode=False)
     except (KeyboardInterrupt, Abort):
+        ignore_further_interrupts()
         typer.secho("interrupted", fg=typer.colors.YELLOW, err=True)
         sys.exit(130)
     except NoArgsIsHelpError as exc:

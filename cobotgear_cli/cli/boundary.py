@@ -5,6 +5,8 @@ prints what is on disk and how to finish, and exits with 130."""
 from __future__ import annotations
 
 import functools
+import signal
+import threading
 from collections.abc import Callable
 from typing import TypeVar
 
@@ -24,6 +26,13 @@ def os_error_line(exc: OSError) -> str:
     return f"{where}: {reason}"
 
 
+def ignore_further_interrupts() -> None:
+    """The command is already ending on a Ctrl-C (its workers stopped, its files as they
+    are): a second press must not cut the exit short with a traceback."""
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def fail(message: str) -> None:
     typer.secho(f"error: {message}", fg=typer.colors.RED, err=True)
     raise typer.Exit(2)
@@ -37,6 +46,7 @@ def boundary(fn: F) -> F:
         try:
             return fn(*args, **kwargs)
         except Interrupted as exc:
+            ignore_further_interrupts()
             typer.secho(f"{exc}; {RESUME_HINT}", fg=typer.colors.YELLOW, err=True)
             raise typer.Exit(130) from None
         except CobotGearError as exc:

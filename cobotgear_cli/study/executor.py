@@ -14,6 +14,7 @@ import os
 import re
 import signal
 import sys
+import threading
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from typing import TypeVar
@@ -71,12 +72,43 @@ def run_ordered(
             yield job, fn(job)
     else:
         ex = ProcessPoolExecutor(
-            max_workers=workers, initializer=die_with_parent, initargs=(os.getpid(),)
+            max_workers=workers, initializer=worker_init, initargs=(os.getpid(),)
         )
         try:
             yield from zip(jobs, ex.map(fn, jobs, chunksize=1), strict=True)
-        finally:
-            ex.shutdown(wait=False, cancel_futures=True)
+        except KeyboardInterrupt:  # the command ends: later presses are ignored for good
+            stop_pool(ex, restore_ctrl_c=False)
+            raise
+        except BaseException:  # the caller stopped early (GeneratorExit) or failed
+            stop_pool(ex)
+            raise
+        ex.shutdown(wait=True)
+
+
+def worker_init(parent_pid: int) -> None:
+    """Pool initializer: a worker ignores Ctrl-C (the parent, which gets it too, stops the
+    pool) and dies with its parent (:func:`die_with_parent`)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    die_with_parent(parent_pid)
+
+
+def stop_pool(ex: ProcessPoolExecutor, restore_ctrl_c: bool = True) -> None:
+    """Stop a pool whose caller stopped early (an interruption, a failed write): pending
+    jobs cancelled, the workers terminated, and the pool's threads joined before this
+    returns, so that nothing is left for the interpreter's exit handlers (a pool left
+    to them hangs on a second Ctrl-C, or prints errors about closed pipes). Further
+    Ctrl-C presses are ignored while it runs (well under a second), and after it too
+    unless ``restore_ctrl_c``."""
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+    try:
+        # ProcessPoolExecutor has no public way to terminate its workers before 3.14
+        for proc in list((getattr(ex, "_processes", None) or {}).values()):
+            proc.terminate()
+        ex.shutdown(wait=True, cancel_futures=True)
+    finally:
+        if main and restore_ctrl_c:
+            signal.signal(signal.SIGINT, previous)
 
 
 def _dask(fn: Callable[[J], R], jobs: Sequence[J], scheduler: str) -> Iterator[tuple[J, R]]:
