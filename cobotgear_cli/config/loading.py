@@ -69,6 +69,8 @@ def parse_set(item: str) -> tuple[str, Any]:
     if not key or any(not part.isidentifier() for part in key.split(".")):
         raise ConfigError(f"--set {item!r}: invalid key {key!r}")
     raw = raw.strip()
+    if "\n" in raw or "\r" in raw:
+        raise ConfigError(f"--set {key}: one KEY=VALUE per --set (the value holds a line break)")
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
@@ -135,12 +137,47 @@ def config_from_dict(
     for key, value in (values or {}).items():
         _apply(data, key, _deep_copy(value))
         src = f"{source} with {key}"
+    config = _validate(data, src)
+    check_used(config, set_keys)
+    return config
+
+
+def _validate(data: dict[str, Any], source: str) -> ExperimentConfig:
+    """ExperimentConfig from ``data``, strictly: a bool or a string where a number is
+    expected (``d_at = true``, ``d_at = "0.25"``), or a number where a bool is, is
+    refused instead of converted (an integer where a float is expected stays fine)."""
     try:
         config = ExperimentConfig.model_validate(data)
     except ValidationError as exc:
-        raise ConfigError(_format_error(exc, src)) from None
-    check_used(config, set_keys)
+        raise ConfigError(_format_error(exc, source)) from None
+    coerced = _coerced(data, config.model_dump(), "")
+    if coerced is not None:
+        key, raw, valid = coerced
+        kind = "true or false" if isinstance(valid, bool) else "a number"
+        raise ConfigError(f"{source}: key '{key}': expected {kind}, got {raw!r}")
     return config
+
+
+def _coerced(raw: Any, valid: Any, key: str) -> tuple[str, Any, Any] | None:
+    """The first (dotted key, given value, validated value) where validation turned a bool
+    or a string into a number, or a number into a bool; None when there is none."""
+    if isinstance(raw, dict) and isinstance(valid, dict):
+        for k, v in raw.items():
+            if k in valid:
+                found = _coerced(v, valid[k], f"{key}.{k}" if key else str(k))
+                if found is not None:
+                    return found
+    elif isinstance(raw, list) and isinstance(valid, list | tuple) and len(raw) == len(valid):
+        for i, (a, b) in enumerate(zip(raw, valid, strict=True)):
+            found = _coerced(a, b, f"{key}[{i}]")
+            if found is not None:
+                return found
+    elif isinstance(valid, bool):
+        if not isinstance(raw, bool):
+            return key, raw, valid
+    elif isinstance(valid, int | float) and isinstance(raw, bool | str):
+        return key, raw, valid
+    return None
 
 
 def with_value(config: ExperimentConfig, key: str, value: Any) -> ExperimentConfig:
@@ -153,11 +190,7 @@ def with_values(config: ExperimentConfig, values: Mapping[str, Any]) -> Experime
     data = config.model_dump(mode="json", exclude_none=True)
     for key, value in values.items():
         _apply(data, key, _deep_copy(value))
-    try:
-        return ExperimentConfig.model_validate(data)
-    except ValidationError as exc:
-        where = ", ".join(f"{k}={v}" for k, v in values.items())
-        raise ConfigError(_format_error(exc, where)) from None
+    return _validate(data, ", ".join(f"{k}={v}" for k, v in values.items()))
 
 
 def _deep_copy(data: Any) -> Any:
