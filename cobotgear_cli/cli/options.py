@@ -80,7 +80,7 @@ def flag_values(render: bool, controller: str | None) -> dict[str, Any]:
     values: dict[str, Any] = {}
     if render:
         values["sim.render_fps"] = 4
-    if controller:
+    if controller is not None:  # "" is refused by the schema, not taken as the default
         values["controller.kind"] = controller
     return values
 
