@@ -21,7 +21,6 @@ this controller's own last command.
 
 from __future__ import annotations
 
-import math
 from typing import ClassVar
 
 import numpy as np
@@ -37,10 +36,8 @@ from cobotgear_cli.controller.cobotgear import CobotGearController
 from cobotgear_cli.controller.human_speeds import HumanSpeeds
 from cobotgear_cli.controller.joint_mapping import (
     damped_least_squares,
-    damping,
+    damping_at,
     limit_margin_scale,
-    orientation_error,
-    singularity_scale,
     uniform_speed_scale,
 )
 from cobotgear_cli.controller.modes import Mode
@@ -48,7 +45,7 @@ from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.controller.ssm_guard import ssm_factor
 from cobotgear_cli.controller.state import ControlState, JointLimits
-from cobotgear_cli.controller.vec3 import saturate, scale
+from cobotgear_cli.controller.vec3 import scale
 
 
 class CobotGearArmController(SafeController):
@@ -106,16 +103,12 @@ class CobotGearArmController(SafeController):
         p = self.params
         robot = state.robot
         jac = robot.jacobian_in_base
-        omega = saturate(
-            scale(orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base), p.k_ori),
-            p.omega_max_radps,
-        )
+        omega = self.orientation_hold(state)
         v = out.v_cmd_in_base
         if out.joint_scale > 1e-9:  # the inner law's own joint slowing is applied below
             v = scale(v, 1.0 / out.joint_scale)
         twist = np.array([*v, *omega])
-        w = robot.manipulability
-        lam2 = damping(w, p.dls_lambda_max, p.dls_w0) if math.isfinite(w) else p.dls_lambda_max**2
+        lam2 = damping_at(robot.manipulability, p.dls_lambda_max, p.dls_w0)
         dq_task = damped_least_squares(jac, twist.copy(), lam2)
         bodies = human_bodies(state, hand, p.arm.hand_radius_m)
         speeds = None
@@ -131,16 +124,9 @@ class CobotGearArmController(SafeController):
         else:
             dq = combine_null_space(jac, twist, rows, p.arm.orientation_weight, lam2)[0]
         if not np.all(np.isfinite(dq)):
-            return np.zeros(6), 0.0, lam2, 0.0
-        extra = 1.0
-        if not (w >= p.singular_check_w):
-            extra = (
-                singularity_scale(jac, p.singular_cond_slow, p.singular_cond_stop)
-                if math.isfinite(w)
-                else 0.0
-            )
+            return np.zeros(self.n_joints), 0.0, lam2, 0.0
         dq_list = dq.tolist()
-        s = extra * limit_margin_scale(
+        s = self.singularity_slowing(state) * limit_margin_scale(
             q_list, dq_list, self.limits.lower_rad, self.limits.upper_rad, p.joint_limit_margin_rad
         )
         s *= uniform_speed_scale(dq_list, self.limits.speed_radps)

@@ -3,7 +3,7 @@ combination with the TCP task (docs/controllers.md, "Whole-arm law").
 
 With the joint speeds qdot (rad/s), the TCP twist task J qdot = t (6 rows: the linear
 velocity from the paper's law and the orientation hold), and for each link capsule i its
-nearest pair with a human body (p_i on the link axis with its 3x6 Jacobian J_i, h_i on the
+nearest pair with a human body (p_i on the link axis with its 3xN Jacobian J_i, h_i on the
 body, base frame), the unit
 vector n_i = (h_i - p_i) / |h_i - p_i| and the surface distance
 rho_i = |h_i - p_i| - r_link,i - r_human,i (m), a point inside d_AT gets one scalar row
@@ -19,7 +19,7 @@ the radial part of the paper's eq. (4) at that point, active as inequalities.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -62,7 +62,7 @@ def human_bodies(
 
 
 class RepulsionRow(NamedTuple):
-    """One active control point: its row n_i^T J_i (1x6), target -u_i (m/s), weight."""
+    """One active control point: its row n_i^T J_i (1xN), target -u_i (m/s), weight."""
 
     point: str
     human: str
@@ -83,27 +83,13 @@ def closest_on_body(p: np.ndarray, body: HumanBody) -> np.ndarray:
     return body.start + s * ab
 
 
-def nearest_body(
-    p: np.ndarray, bodies: Sequence[HumanBody]
-) -> tuple[HumanBody, np.ndarray, float] | None:
-    """(body, nearest point on it, surface distance to its surface m) for the closest
-    body, or None when there is none."""
-    best = None
-    for body in bodies:
-        h = closest_on_body(p, body)
-        d = float(np.linalg.norm(h - p)) - body.radius_m
-        if best is None or d < best[2]:
-            best = (body, h, d)
-    return best
-
-
 class LinkContact(NamedTuple):
     """The nearest pair between a link capsule and a human body."""
 
     body: HumanBody
     human_point: np.ndarray  #: on the body's axis, m
     robot_point: np.ndarray  #: on the link's axis, m
-    jacobian: np.ndarray  #: 3x6 at ``robot_point``, m/rad
+    jacobian: np.ndarray  #: 3xN at ``robot_point``, m/rad
     surface_m: float  #: axis distance minus both radii, m
 
 
@@ -128,6 +114,23 @@ def nearest_contact(cp: PointJacobian, bodies: Sequence[HumanBody]) -> LinkConta
         if best is None or c.surface_m < best.surface_m:
             best = c
     return best
+
+
+def contact_normals(
+    points: Sequence[PointJacobian], bodies: Sequence[HumanBody], within_m: float
+) -> Iterator[tuple[PointJacobian, LinkContact, np.ndarray]]:
+    """(link, its nearest contact, unit vector n from the link point to the body point)
+    for every link whose nearest body is closer than ``within_m`` (surface distance, m);
+    a pair with coinciding points (no direction) is skipped."""
+    for cp in points:
+        c = nearest_contact(cp, bodies)
+        if c is None or not c.surface_m < within_m:
+            continue
+        x = c.human_point - c.robot_point
+        dist = float(np.linalg.norm(x))
+        if not dist > 1e-9:
+            continue
+        yield cp, c, x / dist
 
 
 def retreat_speed(rho_m: float, d_at_m: float, p: ArmParams, rho_min_m: float) -> float:
@@ -160,15 +163,7 @@ def repulsion_rows(
     name), u_i also gains the body's approach speed max(0, -n_i . v_O) (a segment: its
     faster end), so the link backs off at least as fast as the body comes."""
     rows = []
-    for cp in points:
-        c = nearest_contact(cp, bodies)
-        if c is None or not c.surface_m < d_at_m:
-            continue
-        x = c.human_point - c.robot_point
-        dist = float(np.linalg.norm(x))
-        if not dist > 1e-9:
-            continue
-        n = x / dist
+    for cp, c, n in contact_normals(points, bodies, d_at_m):
         row = n @ c.jacobian
         u = retreat_speed(c.surface_m, d_at_m, p, rho_min_m)
         if speeds:
@@ -195,7 +190,7 @@ def combine_weighted(
     qdot = argmin sum_k w_k (a_k qdot - b_k)^2 + lambda^2 |qdot|^2,
 
     with weights 1 (TCP linear), w_ori (orientation) and w_i (repulsion rows). Without
-    rows a 6x6 J gives the plain DLS solution, whatever the weights."""
+    rows a square J gives the plain DLS solution, whatever the weights."""
     a = [jac[:3], jac[3:]]
     b = [twist[:3], twist[3:]]
     w = [np.ones(3), np.full(3, w_ori)]
@@ -206,7 +201,7 @@ def combine_weighted(
     a_all, b_all, w_all = np.vstack(a), np.concatenate(b), np.concatenate(w)
     sw = np.sqrt(w_all)
     aw = a_all * sw[:, None]
-    lhs = aw.T @ aw + max(lam2, 1e-12) * np.eye(6)
+    lhs = aw.T @ aw + max(lam2, 1e-12) * np.eye(a_all.shape[1])
     return np.linalg.solve(lhs, aw.T @ (b_all * sw))
 
 
@@ -223,7 +218,7 @@ def combine_null_space(
     jp = jac[:3]
     jp_pinv = np.linalg.pinv(jp, rcond=1e-6)
     dq1 = jp_pinv @ twist[:3]
-    null = np.eye(6) - jp_pinv @ jp
+    null = np.eye(jp.shape[1]) - jp_pinv @ jp
     sw_o = math.sqrt(w_ori)
     b_rows = [jac[3:] * sw_o]
     b_vals = [twist[3:] * sw_o]

@@ -47,15 +47,17 @@ class CheckedInputs(NamedTuple):
 class SafeController(ABC):
     """A pure controller with the shared safety layer; subclasses give :meth:`step`.
 
-    ``params`` (frozen) and ``limits`` are read-only. ``watches_hand`` is False for a
-    controller that ignores the hand entirely (``none``): it never enters the stop.
+    ``params`` (frozen) and ``limits`` (the joint space: joint count and limits) are
+    read-only. ``needs_point_jacobians`` declares that :meth:`step` reads
+    ``state.robot.point_jacobians``: the simulation computes them only then.
     """
 
-    watches_hand: ClassVar[bool] = True
+    needs_point_jacobians: ClassVar[bool] = False
 
     def __init__(self, params: ControllerParams, limits: JointLimits, *, name: str | None = None):
         self.params = params
         self.limits = limits
+        self.n_joints = limits.n_joints
         #: the registry name (``controller/registry.py``), else the class name
         self.name = name if name is not None else type(self).__name__
         self.gate = HandGate(params)
@@ -67,9 +69,9 @@ class SafeController(ABC):
     def reset(self) -> None:
         """Forget internal memory (gate, last command, stop ramp) before a new run."""
         self.gate.reset()
-        self._last_dq = np.zeros(6)
+        self._last_dq = np.zeros(self.n_joints)
         self._lost_since: float | None = None
-        self._dq_at_loss = np.zeros(6)
+        self._dq_at_loss = np.zeros(self.n_joints)
         self._last_t: float | None = None
 
     @abstractmethod
@@ -102,9 +104,9 @@ class SafeController(ABC):
             self._lost_since = t_s
             self._dq_at_loss = self._last_dq.copy()
         ramp = 1.0 - (t_s - self._lost_since + max(period, 0.0)) / self.params.stop_ramp_s
-        dq = self._dq_at_loss * ramp if ramp > 1e-9 else np.zeros(6)
+        dq = self._dq_at_loss * ramp if ramp > 1e-9 else np.zeros(self.n_joints)
         if not np.isfinite(dq).all():
-            dq = np.zeros(6)
+            dq = np.zeros(self.n_joints)
         self._last_dq = dq
         self._last_t = t_s
         return ControlOutput(
@@ -113,7 +115,7 @@ class SafeController(ABC):
 
     def command_zero(self, t_s: float) -> None:
         """Record zero joint speeds as the command issued at ``t_s`` (s) (free drive)."""
-        self._last_dq = np.zeros(6)
+        self._last_dq = np.zeros(self.n_joints)
         self._last_t = t_s
 
     def record_command(self, dq_radps: np.ndarray, t_s: float) -> None:
@@ -135,30 +137,37 @@ class SafeController(ABC):
         """
         p = self.params
         robot = state.robot
-        omega = saturate(
-            scale(orientation_error(robot.tcp_rot_in_base, state.goal_rot_in_base), p.k_ori),
-            p.omega_max_radps,
-        )
-        w = robot.manipulability
-        extra = 1.0
-        if not (w >= p.singular_check_w):  # near a singularity (or w not finite)
-            extra = (
-                singularity_scale(
-                    robot.jacobian_in_base, p.singular_cond_slow, p.singular_cond_stop
-                )
-                if math.isfinite(w)
-                else 0.0
-            )
+        omega = self.orientation_hold(state)
         cmd = map_to_joints(
             robot.jacobian_in_base,
             (*v, *omega),
             self._speed_limits,
             p.dls_lambda_max,
             p.dls_w0,
-            w,
-            extra,
+            robot.manipulability,
+            self.singularity_slowing(state),
             (q_list, self._lower, self._upper, p.joint_limit_margin_rad),
         )
         self._last_dq = cmd.dq_radps
         self._last_t = state.t_s
         return cmd
+
+    def orientation_hold(self, state: ControlState) -> Vec3:
+        """omega = sat(k_ori e_R, omega_max) (rad/s), e_R the rotation vector (rad) from the
+        TCP's orientation to the goal's."""
+        p = self.params
+        e_r = orientation_error(state.robot.tcp_rot_in_base, state.goal_rot_in_base)
+        return saturate(scale(e_r, p.k_ori), p.omega_max_radps)
+
+    def singularity_slowing(self, state: ControlState) -> float:
+        """The uniform factor near a singularity: 1 while |det J| >= ``singular_check_w``,
+        else MoveIt Servo's condition-number law (0 for a non-finite |det J|)."""
+        p = self.params
+        w = state.robot.manipulability
+        if w >= p.singular_check_w:
+            return 1.0
+        if not math.isfinite(w):
+            return 0.0
+        return singularity_scale(
+            state.robot.jacobian_in_base, p.singular_cond_slow, p.singular_cond_stop
+        )

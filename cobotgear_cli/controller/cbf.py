@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 import quadprog
 
-from cobotgear_cli.controller.arm_law import human_bodies, nearest_contact
+from cobotgear_cli.controller.arm_law import contact_normals, human_bodies
 from cobotgear_cli.controller.joint_mapping import limit_margin_scale
 from cobotgear_cli.controller.modes import Mode
 from cobotgear_cli.controller.output import ControlOutput
@@ -37,27 +37,19 @@ from cobotgear_cli.controller.vec3 import ZERO, Vec3, norm, sub
 
 
 def barrier_rows(
-    points, bodies, speeds: dict[str, Vec3], params: ControllerParams
+    points, bodies, speeds: dict[str, Vec3], params: ControllerParams, n_joints: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(A, b) with one row A_i qdot <= b_i per control point within d_i of its nearest
-    body."""
+    """(A, b) with one row A_i qdot <= b_i (A is k x ``n_joints``) per control point within
+    d_i of its nearest body."""
     c = params.cbf
     rows, bounds = [], []
-    for cp in points:
-        hit = nearest_contact(cp, bodies)
-        if hit is None or not hit.surface_m < c.influence_m:
-            continue
-        x = hit.human_point - hit.robot_point
-        dist = float(np.linalg.norm(x))
-        if not dist > 1e-9:
-            continue
-        n = x / dist
+    for _cp, hit, n in contact_normals(points, bodies, c.influence_m):
         ends = hit.body.ends or (hit.body.name,)
         approach = min(float(n @ np.asarray(speeds.get(e, ZERO))) for e in ends)
         rows.append(n @ hit.jacobian)
         bounds.append(c.gamma_per_s * (hit.surface_m - c.safety_m) + approach)
     if not rows:
-        return np.zeros((0, 6)), np.zeros(0)
+        return np.zeros((0, n_joints)), np.zeros(0)
     return np.array(rows), np.array(bounds)
 
 
@@ -66,8 +58,8 @@ def filter_qp(
 ) -> np.ndarray | None:
     """argmin (x - x_nom)^T (J^T J + mu I) (x - x_nom) s.t. A x <= b, |x| <= limits; None
     when infeasible."""
-    g = jac.T @ jac + mu * np.eye(6)
-    eye = np.eye(6)
+    eye = np.eye(len(dq_nom))
+    g = jac.T @ jac + mu * eye
     c_mat = np.vstack([-a, -eye, eye]).T  # quadprog: C^T x >= c_vec
     c_vec = np.concatenate([-b, -limits, -limits])
     try:
@@ -89,14 +81,18 @@ class CbfController(TrackedNominalController):
         robot = state.robot
         points = robot_points(robot)
         bodies = human_bodies(state, hand, p.ssm_separation_offset_m)
-        a, b = barrier_rows(points, bodies, speeds, p)
+        a, b = barrier_rows(points, bodies, speeds, p, self.n_joints)
         dq = cmd.dq_radps
         mode = Mode.POSITION
         if len(b) and np.all(np.isfinite(a)) and np.all(np.isfinite(b)):
             if np.any(a @ dq > b):  # the nominal command breaks a barrier: filter it
                 lim = self.limits.speed_radps
                 solved = filter_qp(dq, robot.jacobian_in_base, a, b, lim, p.cbf.metric_damping)
-                dq = np.zeros(6) if solved is None or not np.all(np.isfinite(solved)) else solved
+                dq = (
+                    np.zeros(self.n_joints)
+                    if solved is None or not np.all(np.isfinite(solved))
+                    else solved
+                )
                 s = limit_margin_scale(
                     q_list,
                     dq.tolist(),
@@ -107,7 +103,7 @@ class CbfController(TrackedNominalController):
                 dq = np.clip(dq * s, -lim, lim)
                 mode = Mode.AVOID_TYPE2
         elif len(b):
-            dq = np.zeros(6)
+            dq = np.zeros(self.n_joints)
         self.record_command(dq, t)
         v_out = tuple((robot.jacobian_in_base[:3] @ dq).tolist())
         return ControlOutput(

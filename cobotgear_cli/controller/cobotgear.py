@@ -196,4 +196,6 @@ class CobotGearController(SafeController):
         """Zero joint speeds; the robot switches to gravity-compensated torque control."""
         self._last_v = ZERO
         self.command_zero(t_s)
-        return ControlOutput(np.zeros(6), Mode.FREE_DRIVE, ZERO, d_ro, float("nan"), 0.0, 0.0, 0.0)
+        return ControlOutput(
+            np.zeros(self.n_joints), Mode.FREE_DRIVE, ZERO, d_ro, float("nan"), 0.0, 0.0, 0.0
+        )

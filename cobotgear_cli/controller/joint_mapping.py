@@ -1,11 +1,11 @@
-"""From a Cartesian TCP command to joint speeds for the 6-DoF arm.
+"""From a Cartesian TCP command to joint speeds, for any number N of joints.
 
 The paper writes qdot = J^-1 v with a 3-D v. The tool maps a full 6-D twist (the linear
 velocity plus an angular velocity that holds the tool orientation) with damped least
 squares, qdot = J^T (J J^T + lambda^2 I)^-1 twist, the damping growing as the
 manipulability w = |det J| falls below w0: lambda^2 = (1 - (w/w0)^2) lambda_max^2. One
 uniform factor then scales all joints so that every joint speed limit holds; the
-direction of qdot is kept.
+direction of qdot is kept. J is 6xN: J J^T is always 6x6, J^-1 exists only for N = 6.
 """
 
 from __future__ import annotations
@@ -16,9 +16,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from cobotgear_cli.controller.state import TWIST_DIM
 from cobotgear_cli.controller.vec3 import Vec3, norm
 
-_DIAG = np.diag_indices(6)
+_DIAG = np.diag_indices(TWIST_DIM)  # of J J^T
 
 try:  # NumPy's LAPACK gufunc without the Python wrapper: about 4x faster on a 6x6 system
     from numpy.linalg import _umath_linalg
@@ -29,7 +30,8 @@ except (ImportError, AttributeError):  # pragma: no cover - other NumPy layouts
 
 
 def solve(a: np.ndarray, b: np.ndarray, regular: bool = False) -> np.ndarray:
-    """Solve a x = b (6x6); a singular or non-finite system gives non-finite x, no warning.
+    """Solve a x = b (a square, here 6x6); a singular or non-finite system gives
+    non-finite x, no warning.
 
     ``regular = True`` promises a finite, invertible ``a`` (the caller knows its
     determinant), which skips the floating-point error guard (about 1.4 us).
@@ -78,14 +80,22 @@ def damping(manipulability: float, lambda_max: float, w0: float) -> float:
     return 0.0
 
 
+def damping_at(manipulability: float, lambda_max: float, w0: float) -> float:
+    """:func:`damping` at |det J| = ``manipulability``; lambda_max^2 when it is not finite."""
+    if math.isfinite(manipulability):
+        return damping(manipulability, lambda_max, w0)
+    return lambda_max * lambda_max
+
+
 def damped_least_squares(
     jacobian: np.ndarray, twist: np.ndarray, lam2: float, regular: bool = False
 ) -> np.ndarray:
-    """qdot = J^T (J J^T + lambda^2 I)^-1 twist; with lambda = 0 it is J^-1 twist.
+    """qdot = J^T (J J^T + lambda^2 I)^-1 twist; with lambda = 0 and a square J it is
+    J^-1 twist.
 
-    ``regular``: the caller knows J is finite with a clearly non-zero determinant.
+    ``regular``: the caller knows J J^T (and a square J) is finite and invertible.
     """
-    if lam2 == 0.0:
+    if lam2 == 0.0 and jacobian.shape[0] == jacobian.shape[1]:
         return solve(jacobian, twist, regular)
     jjt = jacobian @ jacobian.T
     jjt[_DIAG] += lam2
@@ -157,17 +167,17 @@ def map_to_joints(
     margin) adds the joint-limit factor of :func:`limit_margin_scale`.
     """
     w = manipulability
-    lam2 = damping(w, lambda_max, w0) if math.isfinite(w) else lambda_max * lambda_max
+    lam2 = damping_at(w, lambda_max, w0)
     try:
         # |det J| >= 1e-6 (from the closed form) means an invertible, well-posed solve
         regular = w >= 1e-6
         dq = damped_least_squares(jacobian, np.array(twist, dtype=float), lam2, regular)
         dq = dq.tolist()
     except (np.linalg.LinAlgError, ValueError):
-        return JointCommand(np.zeros(6), _FAILED, 0.0, 0.0)
+        return JointCommand(np.zeros(jacobian.shape[1]), _FAILED, 0.0, 0.0)
     # A non-finite J or twist shows up here as a non-finite dq: command zero.
     if not all(map(math.isfinite, dq)):
-        return JointCommand(np.zeros(6), lam2, 0.0, w)
+        return JointCommand(np.zeros(jacobian.shape[1]), lam2, 0.0, w)
     lim = limits_radps.tolist() if hasattr(limits_radps, "tolist") else limits_radps
     ratio = 1.0  # one pass: the speed-limit ratio and the joint-limit room factor
     room_factor = 1.0

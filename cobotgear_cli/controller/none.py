@@ -19,8 +19,6 @@ from cobotgear_cli.controller.vec3 import scale, v3
 class PositionOnlyController(SafeController):
     """Eqs. (1)-(3) only; the hand is ignored (mode ``position`` always)."""
 
-    watches_hand = False
-
     def step(self, state: ControlState) -> ControlOutput:
         p = self.params
         robot = state.robot

@@ -11,6 +11,9 @@ from typing import Protocol
 
 import numpy as np
 
+#: Rows of a TCP twist (linear velocity, then angular): the rows of every TCP Jacobian.
+TWIST_DIM = 6
+
 
 @dataclass(frozen=True, slots=True)
 class HandEstimate:
@@ -52,7 +55,7 @@ class TrackedSegment:
 @dataclass(frozen=True, slots=True)
 class PointJacobian:
     """A control point on the robot, or a link capsule from it to ``end_position_in_base``:
-    positions (m, base frame), 3x6 linear Jacobians (m/rad, base frame, at the point) and
+    positions (m, base frame), 3xN linear Jacobians (N joints (m/rad, base frame, at the point) and
     the link's radius (m). Both ends of a capsule lie on one rigid body, so the Jacobian of
     a point between them is the linear interpolation of the two (``at``)."""
 
@@ -64,7 +67,7 @@ class PointJacobian:
     end_jacobian_in_base: np.ndarray | None = None
 
     def nearest(self, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(position, 3x6 Jacobian) of the point of the capsule axis nearest ``target``."""
+        """(position, 3xN Jacobian) of the point of the capsule axis nearest ``target``."""
         if self.end_position_in_base is None or self.end_jacobian_in_base is None:
             return self.position_in_base, self.jacobian_in_base
         ab = self.end_position_in_base - self.position_in_base
@@ -89,9 +92,10 @@ class TcpKinematics(Protocol):
 class RobotState:
     """Robot configuration with its kinematics already computed.
 
-    ``jacobian_in_base`` is the 6x6 TCP Jacobian, linear rows first, expressed in the base
-    frame at the TCP origin (pinocchio's LOCAL_WORLD_ALIGNED, rotated into ``base``);
-    ``manipulability`` is |det J| (the robot model knows a closed form);
+    ``jacobian_in_base`` is the 6xN TCP Jacobian (N joints), linear rows first, expressed
+    in the base frame at the TCP origin (pinocchio's LOCAL_WORLD_ALIGNED, rotated into
+    ``base``);
+    ``manipulability`` is |det J| for a square J, sqrt(det J J^T) otherwise;
     ``wrist_in_base`` is the wrist 3 joint's origin: the wrist 3 link and the tool (the rigid
     end that translates with the TCP while the tool orientation is held) lie on the segment
     from it to the TCP. ``point_jacobians`` are the control points of the links, computed
@@ -132,9 +136,10 @@ class RobotState:
 
     @classmethod
     def point_mass(cls, tcp_in_base: np.ndarray, v_in_base: np.ndarray) -> RobotState:
-        """A TCP that moves as commanded (identity Jacobian, no joints): the calibration
-        surrogate's robot."""
-        return cls(np.zeros(6), np.zeros(6), tcp_in_base, np.eye(3), np.eye(6), v_in_base, 1.0)
+        """A TCP that moves as commanded: the calibration surrogate's robot, whose
+        ``TWIST_DIM`` "joints" are the twist's components (identity Jacobian)."""
+        zero = np.zeros(TWIST_DIM)
+        return cls(zero, zero.copy(), tcp_in_base, np.eye(3), np.eye(TWIST_DIM), v_in_base, 1.0)
 
 
 @dataclass(frozen=True, slots=True)
@@ -165,17 +170,25 @@ class ControlState:
 
 @dataclass(frozen=True, slots=True)
 class JointLimits:
-    """Joint speed limits (rad/s) and position limits (rad) the output must respect."""
+    """The joint space a controller commands, filled from the robot model: one speed limit
+    (rad/s) and one position range (rad) per joint, which the output must respect. The
+    joint count is their length (:attr:`n_joints`)."""
 
     speed_radps: np.ndarray
     lower_rad: np.ndarray
     upper_rad: np.ndarray
 
+    @property
+    def n_joints(self) -> int:
+        """How many joints the robot has (the length of every joint array)."""
+        return len(self.speed_radps)
+
     def __post_init__(self) -> None:
+        n = len(self.speed_radps)
         for name in ("speed_radps", "lower_rad", "upper_rad"):
             value = np.asarray(getattr(self, name), dtype=float)
-            if value.shape != (6,) or not np.all(np.isfinite(value)):
-                raise ValueError(f"JointLimits.{name} must be 6 finite numbers")
+            if n < 1 or value.shape != (n,) or not np.all(np.isfinite(value)):
+                raise ValueError(f"JointLimits.{name} must be {n} finite numbers, one per joint")
         if np.any(self.speed_radps <= 0.0):
             raise ValueError("JointLimits.speed_radps must be positive")
         if np.any(self.lower_rad >= self.upper_rad):

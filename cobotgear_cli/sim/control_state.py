@@ -18,7 +18,7 @@ from cobotgear_cli.robot.model import Kinematics, UR10Model
 
 def wants_point_jacobians(controller: SafeController) -> bool:
     """True when the controller reads ``state.robot.point_jacobians``."""
-    return bool(getattr(controller, "needs_point_jacobians", False))
+    return controller.needs_point_jacobians
 
 
 def control_state(

@@ -78,7 +78,7 @@ def stops_within(c: SafeController, ramp_s: float) -> bool:
 def test_protective_stop_ramps_to_zero_within_stop_ramp(name):
     p = ControllerParams(kind=name, stop_ramp_s=0.2)
     c = make_controller(p, LIMITS)
-    if c.watches_hand:
+    if name != "none":
         assert stops_within(c, p.stop_ramp_s)
     else:  # ``none`` ignores the hand: it never stops
         c.step(make_state(Q0, np.zeros(6), FAR))

@@ -33,7 +33,7 @@ def test_the_filter_keeps_every_barrier_and_the_nominal_breaks_one():
     nominal = far.step(s).dq_radps
     pts = s.robot.point_jacobians
     body = [HumanBody("hand", ahead, None, 0.04)]
-    a, b = barrier_rows(pts, body, {"hand": (0.0, 0.0, 0.0)}, P)
+    a, b = barrier_rows(pts, body, {"hand": (0.0, 0.0, 0.0)}, P, LIMITS.n_joints)
     assert len(b) > 0 and np.any(a @ nominal > b)  # negative control: nominal breaks one
     out = make_controller(P, LIMITS).step(s)
     assert out.mode is Mode.AVOID_TYPE2
@@ -52,9 +52,9 @@ def test_an_approaching_body_tightens_the_barrier():
     pts = MODEL.point_jacobians(Q0, 0.0175)
     tcp = pts[-1].position_in_base
     body = [HumanBody("hand", tcp + np.array([0.0, 0.2, 0.0]), None, 0.04)]
-    _, b_still = barrier_rows(pts[-1:], body, {"hand": (0.0, 0.0, 0.0)}, P)
-    _, b_coming = barrier_rows(pts[-1:], body, {"hand": (0.0, -1.0, 0.0)}, P)
-    _, b_going = barrier_rows(pts[-1:], body, {"hand": (0.0, 1.0, 0.0)}, P)
+    _, b_still = barrier_rows(pts[-1:], body, {"hand": (0.0, 0.0, 0.0)}, P, LIMITS.n_joints)
+    _, b_coming = barrier_rows(pts[-1:], body, {"hand": (0.0, -1.0, 0.0)}, P, LIMITS.n_joints)
+    _, b_going = barrier_rows(pts[-1:], body, {"hand": (0.0, 1.0, 0.0)}, P, LIMITS.n_joints)
     assert b_coming[0] < b_still[0] < b_going[0]
     assert np.isclose(b_still[0] - b_coming[0], 1.0)  # the approach speed itself
 
