@@ -12,6 +12,7 @@ import pandas as pd
 from cobotgear_cli.analysis.arrival import arrival_time
 from cobotgear_cli.analysis.pfl import summarize_contacts
 from cobotgear_cli.controller import Mode
+from cobotgear_cli.robot.base import joint_columns_in
 
 if TYPE_CHECKING:
     from cobotgear_cli.sim.outcome import RunOutcome
@@ -184,7 +185,7 @@ def max_joint_accel(trace: pd.DataFrame) -> float:
     if len(trace) < 2:
         return float("nan")
     t = trace["t"].to_numpy()
-    dq = trace[[f"dq{i}" for i in range(1, 7)]].to_numpy()
+    dq = trace[joint_columns_in(trace.columns, "dq")].to_numpy()
     acc = np.abs(np.diff(dq, axis=0)) / np.diff(t)[:, None]
     return float(acc.max())
 

@@ -1,6 +1,6 @@
 """The robot's effective mass at a point along a direction, from pinocchio.
 
-For a point p rigidly attached to a link, with the translational Jacobian J_p (3 x 6, the
+For a point p rigidly attached to a link, with the translational Jacobian J_p (3 x N, the
 point's velocity v_p = J_p dq) and the joint-space mass matrix M(q) (``crba``), the
 effective mass along the unit direction n is (Khatib's operational-space inertia)
 
@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from cobotgear_cli.controller.state import TWIST_DIM
 from cobotgear_cli.robot.model import UR10Model
 
 #: Links of the PyBullet robot that pinocchio's model does not have, and the link they are
@@ -55,7 +56,7 @@ class EffectiveMass:
         return int(self.model.frames[self.model.getFrameId(name)].parentJoint)
 
     def point_jacobian(self, q: np.ndarray, link: str, point_in_world: np.ndarray) -> np.ndarray:
-        """The 3 x 6 translational Jacobian of a point of ``link`` (world frame, m)."""
+        """The 3 x N translational Jacobian of a point of ``link`` (world frame, m)."""
         joint = self.parent_joint(link)
         if joint == 0:
             return np.zeros((3, self.model.nv))
@@ -63,7 +64,7 @@ class EffectiveMass:
         pin.forwardKinematics(m, d, q)
         jac = pin.computeJointJacobian(m, d, q, joint)  # LOCAL frame of the joint
         o = d.oMi[joint]
-        big = np.zeros((6, 6))
+        big = np.zeros((TWIST_DIM, TWIST_DIM))
         big[:3, :3] = o.rotation
         big[3:, 3:] = o.rotation
         jac = big @ jac  # LOCAL_WORLD_ALIGNED: joint origin's velocity, world axes

@@ -1,4 +1,5 @@
-"""UR10 kinematic model (pinocchio), everything expressed in UR's base frame.
+"""UR10 kinematic model (pinocchio), everything expressed in UR's base frame: the
+:class:`~cobotgear_cli.robot.base.RobotModel` of the tool's one robot.
 
 The URDF of example-robot-data roots the tree at ``world``/``base_link``; UR's controller
 reports poses in the ``base`` link, rotated pi about z from ``base_link``. This module
@@ -10,17 +11,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
-from cobotgear_cli.controller.state import JointLimits, PointJacobian
+from cobotgear_cli.controller.state import TWIST_DIM, JointLimits, PointJacobian
 from cobotgear_cli.errors import UnreachableError
 from cobotgear_cli.robot.urdf import ur10_urdf
 
 #: UR10 CB3 joint speed limits, rad/s (ur_description joint_limits.yaml, UR10 manual):
 #: base and shoulder 120 deg/s, elbow and wrists 180 deg/s.
 UR10_SPEED_LIMITS_RADPS = np.array([2.0944, 2.0944, 3.1416, 3.1416, 3.1416, 3.1416])
+#: Joint acceleration limits, rad/s^2: the largest speedj acceleration the configuration
+#: accepts (``robot.joint_accel_radps2`` <= 40); the loop ramps at the configured value.
+UR10_ACCEL_LIMITS_RADPS2 = np.full(6, 40.0)
 #: Elbow-up, tool-down seed for inverse kinematics (rad); its pan angle is re-aimed.
 ELBOW_UP_SEED_RAD = np.array([0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0])
 #: The arm's links as capsules for ``cobotgear-arm``, ``ssm`` and ``cbf``: (name, parent
@@ -79,10 +84,14 @@ def ur_manipulability(q: np.ndarray, a2: float, a3: float, d5: float) -> float:
 
 
 class UR10Model:
-    """Pinocchio model of example-robot-data's UR10 with a TCP frame."""
+    """Pinocchio model of example-robot-data's UR10 with a TCP frame (a RobotModel)."""
+
+    joint_names: tuple[str, ...] = JOINT_NAMES
 
     def __init__(self, tool_offset_in_flange: tuple[float, float, float] = (0.0, 0.0, 0.0)):
         self.model = pin.buildModelFromUrdf(str(ur10_urdf()))
+        if tuple(self.model.names[1:]) != JOINT_NAMES:
+            raise ValueError(f"unexpected UR10 joints {list(self.model.names[1:])}")
         self.data = self.model.createData()
         tool0 = self.model.getFrameId("tool0")
         f = self.model.frames[tool0]
@@ -94,20 +103,22 @@ class UR10Model:
         self.data = self.model.createData()
         self.tool_offset_in_flange = np.asarray(tool_offset_in_flange, dtype=float)
         # link lengths of the URDF (upper arm, forearm, wrist 2) for the closed-form |det J|
-        placement = {self.model.names[i]: self.model.jointPlacements[i] for i in range(1, 7)}
+        placement = dict(zip(JOINT_NAMES, self.model.jointPlacements[1:], strict=True))
         self._a2 = -float(placement["elbow_joint"].translation[2])
         self._a3 = -float(placement["wrist_1_joint"].translation[2])
         self._d5 = float(placement["wrist_3_joint"].translation[2])
-        pin.framesForwardKinematics(self.model, self.data, np.zeros(6))
+        self._wrist_3 = self.model.getJointId("wrist_3_joint")
+        pin.framesForwardKinematics(self.model, self.data, np.zeros(self.n_joints))
         base = self.data.oMf[self.model.getFrameId("base")]
         self._r_wb = base.rotation.copy()  # base frame axes in the pinocchio world
         self._r_bw = self._r_wb.T.copy()
         self._t_wb = base.translation.copy()
-        self._big_r = np.zeros((6, 6))
+        self._big_r = np.zeros((TWIST_DIM, TWIST_DIM))  # rotates a twist's both halves
         self._big_r[:3, :3] = self._r_bw
         self._big_r[3:, 3:] = self._r_bw
         eff = np.asarray(self.model.effortLimit, dtype=float)
         self.effort_limits_nm = eff.copy()
+        self.accel_limits_radps2 = UR10_ACCEL_LIMITS_RADPS2.copy()
         self.limits = JointLimits(
             speed_radps=UR10_SPEED_LIMITS_RADPS.copy(),
             lower_rad=np.asarray(self.model.lowerPositionLimit, dtype=float).copy(),
@@ -136,11 +147,24 @@ class UR10Model:
             ]
             links.append((name, ids[0], ids[1], radius))
         links.append(("tool", tool0, self.tcp_frame, 0.0))
-        #: both end frames of every link, and which joint columns move each (joints 1..6)
+        #: both end frames of every link, and which joint columns move each (joints 1..N)
         self._frame_ids = [fid for _, fa, fb, _ in links for fid in (fa, fb)]
         moved = [int(m.frames[f].parentJoint) for f in self._frame_ids]
-        self._column_mask = np.array([[np.arange(6) < k] for k in moved], dtype=float)
+        self._column_mask = np.array([[np.arange(m.nv) < k] for k in moved], dtype=float)
         return tuple(links)
+
+    @property
+    def n_joints(self) -> int:
+        return self.model.nq
+
+    @property
+    def urdf(self) -> Path:
+        return ur10_urdf()
+
+    @property
+    def link_names(self) -> tuple[str, ...]:
+        """The URDF's links (pinocchio body frames), root to ``tool0``."""
+        return tuple(f.name for f in self.model.frames if f.type == pin.FrameType.BODY)
 
     @property
     def control_link_names(self) -> tuple[str, ...]:
@@ -149,11 +173,11 @@ class UR10Model:
     def point_jacobians(
         self, q: np.ndarray, tool_radius_m: float = 0.0
     ) -> tuple[PointJacobian, ...]:
-        """Every link capsule: the positions (m) and 3x6 linear Jacobians (m/rad) of both
+        """Every link capsule: the positions (m) and 3xN linear Jacobians (m/rad) of both
         ends, base frame (pinocchio LOCAL_WORLD_ALIGNED at the point, rotated into
         ``base``). The tool gets ``tool_radius_m``."""
         m, d = self.model, self.data
-        jac = pin.computeJointJacobians(m, d, q)  # 6 x 6, WORLD: twists at the world origin
+        jac = pin.computeJointJacobians(m, d, q)  # 6 x N, WORLD: twists at the world origin
         pin.updateFramePlacements(m, d)
         placements = d.oMf
         pos = np.array([placements[f].translation for f in self._frame_ids])  # (n, 3)
@@ -161,7 +185,7 @@ class UR10Model:
         skew = np.zeros((len(pos), 3, 3))
         skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -pos[:, 2], pos[:, 1], -pos[:, 0]
         skew[:, 1, 0], skew[:, 2, 0], skew[:, 2, 1] = pos[:, 2], -pos[:, 1], pos[:, 0]
-        j_all = (jac[:3] - skew @ jac[3:]) * self._column_mask  # (n, 3, 6)
+        j_all = (jac[:3] - skew @ jac[3:]) * self._column_mask  # (n, 3, N)
         j_all = self._r_bw @ j_all
         p_all = (pos - self._t_wb) @ self._r_bw.T
         out = []
@@ -182,7 +206,7 @@ class UR10Model:
 
     # -- kinematics ---------------------------------------------------------------------
     def kinematics(self, q: np.ndarray) -> Kinematics:
-        """FK and the 6x6 TCP Jacobian (linear rows first), in the base frame."""
+        """FK and the 6xN TCP Jacobian (linear rows first), in the base frame."""
         m, d = self.model, self.data
         pin.forwardKinematics(m, d, q)
         pose = pin.updateFramePlacement(m, d, self.tcp_frame)
@@ -194,7 +218,7 @@ class UR10Model:
             rot,
             self._big_r @ jac,
             ur_manipulability(q, self._a2, self._a3, self._d5),
-            self._r_bw @ (d.oMi[6].translation - self._t_wb),
+            self._r_bw @ (d.oMi[self._wrist_3].translation - self._t_wb),
         )
 
     def frame_position_in_base(self, q: np.ndarray, frame: str) -> np.ndarray:
@@ -241,7 +265,7 @@ class UR10Model:
                     return q
                 break
             j = k.jacobian_in_base
-            step = j.T @ np.linalg.solve(j @ j.T + 1e-4 * np.eye(6), err)
+            step = j.T @ np.linalg.solve(j @ j.T + 1e-4 * np.eye(TWIST_DIM), err)
             n = np.linalg.norm(step)
             if n > 0.2:
                 step *= 0.2 / n

@@ -59,7 +59,7 @@ class Admittance:
         if self.q_ref is None:
             self.q_ref = q.copy()
         if not np.all(np.isfinite(dq)):
-            dq = np.zeros(6)
+            dq = np.zeros(len(q))
         ratio = float(np.max(np.abs(dq) / self.speed_limits))
         dq = dq / ratio if ratio > 1.0 else dq
         cmd = dq + HOLD_GAIN_PER_S * (self.q_ref - q)

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from cobotgear_cli.robot.base import joint_columns_in
+
 #: Robot points a reach can aim at: the TCP, the wrist (wrist 2 joint's origin) and the
 #: middle of the forearm link (elbow joint to wrist 1 joint), from the URDF's frames.
 ROBOT_POINTS = ("tcp", "wrist", "forearm")
@@ -42,9 +44,9 @@ class NominalPath:
 
 
 def path_from_trace(trace: pd.DataFrame, frame_position, end_s: float) -> NominalPath:  # type: ignore[no-untyped-def]
-    """The nominal path from a run's trace (``tcp_*`` and ``q1..q6``) and a function
+    """The nominal path from a run's trace (``tcp_*`` and ``q1..qN``) and a function
     ``frame_position(q, frame) -> base-frame point`` (the pinocchio model's)."""
-    qs = trace[[f"q{i}" for i in range(1, 7)]].to_numpy()
+    qs = trace[joint_columns_in(trace.columns, "q")].to_numpy()
     wrist = np.array([frame_position(q, "wrist_2_link") for q in qs])
     elbow = np.array([frame_position(q, "forearm_link") for q in qs])
     wrist1 = np.array([frame_position(q, "wrist_1_link") for q in qs])

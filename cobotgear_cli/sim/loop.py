@@ -84,7 +84,7 @@ class _Episode:
         self._reset_world(q0)
         self.contacts = ContactMonitor(self.world, self.model, cfg)
         self._init_task(opts.human_present)
-        self.trace = TraceRecorder(self.points.columns)
+        self.trace = TraceRecorder(self.model.n_joints, self.points.columns)
         self.tick_modes: list[str] = []
         self.tick_commands: list[tuple[float, ...]] = []
         self.contact_steps = self.contact_events = self.env_events = self.guiding_events = 0

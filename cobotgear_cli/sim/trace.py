@@ -13,24 +13,31 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-TRACE_COLUMNS = (
-    ["t", "mode"]
-    + [f"q{i}" for i in range(1, 7)]
-    + [f"dq{i}" for i in range(1, 7)]
-    + ["tcp_x", "tcp_y", "tcp_z", "goal_x", "goal_y", "goal_z"]
-    + ["hand_x", "hand_y", "hand_z", "hand_meas_x", "hand_meas_y", "hand_meas_z"]
-    + ["d_ro", "clearance", "contact", "v_cmd_x", "v_cmd_y", "v_cmd_z", "blend_weight"]
-    + ["tcp_speed"]
-)
+from cobotgear_cli.robot.base import joint_columns
+
+
+def trace_columns(n_joints: int) -> list[str]:
+    """The trace's columns for a robot of ``n_joints`` joints (``q1..qN``, ``dq1..dqN``)."""
+    return [
+        *("t", "mode"),
+        *joint_columns("q", n_joints),
+        *joint_columns("dq", n_joints),
+        *("tcp_x", "tcp_y", "tcp_z", "goal_x", "goal_y", "goal_z"),
+        *("hand_x", "hand_y", "hand_z", "hand_meas_x", "hand_meas_y", "hand_meas_z"),
+        *("d_ro", "clearance", "contact", "v_cmd_x", "v_cmd_y", "v_cmd_z", "blend_weight"),
+        "tcp_speed",
+    ]
 
 
 class TraceRecorder:
-    """Collects trace rows in memory; ``frame()`` returns them as a DataFrame."""
+    """Collects trace rows in memory; ``frame()`` returns them as a DataFrame. ``n_joints``
+    is the robot model's joint count."""
 
-    __slots__ = ("_extra", "_rows")
+    __slots__ = ("_columns", "_extra", "_rows")
 
-    def __init__(self, extra_columns: tuple[str, ...] = ()) -> None:
+    def __init__(self, n_joints: int, extra_columns: tuple[str, ...] = ()) -> None:
         self._rows: list[list[object]] = []
+        self._columns = trace_columns(n_joints)
         self._extra = extra_columns
 
     def record(
@@ -71,4 +78,4 @@ class TraceRecorder:
         )
 
     def frame(self) -> pd.DataFrame:
-        return pd.DataFrame(self._rows, columns=TRACE_COLUMNS + list(self._extra))
+        return pd.DataFrame(self._rows, columns=self._columns + list(self._extra))

@@ -107,8 +107,8 @@ class World:
         self.hand_radius_m = float("nan")
         self.free_drive = False
         self._dt = 1.0 / spec.physics_hz
-        self._motor = np.zeros(6)  # the velocity target the motors have now (rad/s)
-        self._target = np.zeros(6)  # where speedj takes it (rad/s)
+        self._motor = np.zeros(len(self.joints))  # the motors' velocity target now (rad/s)
+        self._target = np.zeros(len(self.joints))  # where speedj takes it (rad/s)
         self._accel = math.inf  # speedj acceleration of the leading joint (rad/s^2)
         self._human_bodies: tuple[int, ...] = ()  # the extra_human ids
         self._ramping = False  # the motors have not reached the target yet
@@ -185,8 +185,8 @@ class World:
                 self._forearm_key = key
             self._forearm_at = None
             self.move_forearm(elbow, hand_in_base)
-        self._set_motors(np.zeros(6))
-        self.command_velocity(np.zeros(6))
+        self._set_motors(np.zeros(len(self.joints)))
+        self.command_velocity(np.zeros(len(self.joints)))
 
     def move_forearm(self, elbow_in_base: np.ndarray, hand_in_base: np.ndarray) -> None:
         """Place the forearm capsule between elbow and hand (its axis along elbow-hand)."""

@@ -21,6 +21,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from cobotgear_cli.robot.base import joint_columns_in
+
 CONTROLLER_RATIO_BUDGET = 3.0
 LOOP_RATIO_BUDGET = 1.5
 SWEEPS_BUDGET_S = 15.0
@@ -171,7 +173,7 @@ def bench_loop(
         steps = max(1, out.stats.physics_steps)
         loops.append(out.stats.loop_wall_s / steps * 1e6)
         bare_world = world_for(cfg)
-        q0 = out.trace[[f"q{i}" for i in range(1, 7)]].iloc[0].to_numpy()
+        q0 = out.trace[joint_columns_in(out.trace.columns, "q")].iloc[0].to_numpy()
         hand = human_motion(cfg, spec.scenario, 0)
         forearm = place_human(bare_world, q0, hand, cfg.human)
         commands = out.tick_commands

@@ -9,12 +9,15 @@ from cobotgear_cli.cli import app
 from cobotgear_cli.config import load_config
 from cobotgear_cli.controller.state import HandEstimate
 from cobotgear_cli.errors import ConfigError
+from cobotgear_cli.robot.model import JOINT_NAMES
 from cobotgear_cli.sim.human import StaticHand
 from cobotgear_cli.sim.loop import simulate
 from cobotgear_cli.sim.outcome import RunSpec
 from cobotgear_cli.sim.points import TrackedPoints
 from cobotgear_cli.sim.setup import body_offsets, run_tracker
-from cobotgear_cli.sim.trace import TRACE_COLUMNS
+from cobotgear_cli.sim.trace import trace_columns
+
+TRACE_COLUMNS = trace_columns(len(JOINT_NAMES))
 
 ALL = '["hand","elbow","shoulder","head"]'
 

@@ -23,9 +23,10 @@ from cobotgear_cli.controller import (
     JointLimits,
     RobotState,
 )
+from cobotgear_cli.controller.state import TWIST_DIM
 
 _I3 = np.eye(3)
-_LIMITS = JointLimits(np.full(6, 1e3), np.full(6, -1e3), np.full(6, 1e3))
+_LIMITS = JointLimits(np.full(TWIST_DIM, 1e3), np.full(TWIST_DIM, -1e3), np.full(TWIST_DIM, 1e3))
 
 
 @dataclass(frozen=True, slots=True)
