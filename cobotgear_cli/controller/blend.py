@@ -3,7 +3,7 @@
 Printed: v = v_PC (1 - e^{tau rho(x_R, r_O)}) + v_rep e^{tau rho(x_R, x_O)} with
 tau = 20 cm^-1. As printed the weight exceeds 1 for every rho > 0, and "r_O" is
 undefined; the tool reads both rho as the TCP-obstacle distance d_RO and uses a decaying
-exponential (docs/interpretation.md, I2 and I3). The reading is ``params.blend``:
+exponential (docs/interpretation.md). The reading is ``params.blend``:
 
 - ``exp_rate``: w = exp(-tau rho), tau in 1/m;
 - ``exp_rate_shifted``: w = exp(-tau (rho - d_ACT)), clipped to 1: weight 1 where free
@@ -11,7 +11,7 @@ exponential (docs/interpretation.md, I2 and I3). The reading is ``params.blend``
 - ``exp_length``: w = exp(-rho / lambda), "tau = 20 cm^-1" read as the decay length
   lambda = 20 cm (``blend_length_m``).
 
-With ``blend_taper_m`` = b > 0 (I24, default 0.05 m) the weight fades in linearly over
+With ``blend_taper_m`` = b > 0 (default 0.05 m) the weight fades in linearly over
 the outer band of the zone (b at most (d_AT - d_ACT) / 2):
 w_c = w(rho) min(1, (d_AT - rho) / b), 0 at d_AT and the
 printed w from d_AT - b inward. As printed (b = 0), w jumps from 0 (position control,
@@ -39,7 +39,7 @@ def _raw_weight(rho_m: float, params: ControllerParams) -> float:
 
 def blend_weight(rho_m: float, params: ControllerParams) -> float:
     """The avoidance weight w in [0, 1]; non-increasing in rho; with a taper band
-    (``blend_taper_m`` > 0) it is 0 at rho = d_AT (I24)."""
+    (``blend_taper_m`` > 0) it is 0 at rho = d_AT."""
     w = _raw_weight(rho_m, params)
     band = params.blend_taper_m
     half = 0.5 * (params.d_at - params.d_act)

@@ -84,7 +84,7 @@ class CobotGearController(SafeController):
     @property
     def latched_senses(self) -> tuple[float, float] | None:
         """The rotation senses (c1, c2) of eqs. (7) and (10) latched for the current
-        avoidance episode (``c_rule = "latched"``, I21); None outside one."""
+        avoidance episode (``c_rule = "latched"``); None outside one."""
         return self._senses
 
     def step(self, state: ControlState) -> ControlOutput:
@@ -116,11 +116,11 @@ class CobotGearController(SafeController):
         else:
             v_r = self._last_v
         speed_r = norm(v_r)
-        v_dir = v_r if speed_r > p.v_rest_mps else v_pc  # v_R undefined at rest (I5)
+        v_dir = v_r if speed_r > p.v_rest_mps else v_pc  # at rest v_R has no direction
         cos_angle = self._cos_obstacle_angle(v_r, v_pc, n_ro)
         dist_goal = norm(error)
         if p.goal_first and dist_goal < d_ro:
-            cos_angle = -1.0  # I23: the hand is not between the robot and its goal
+            cos_angle = -1.0  # goal_first: a hand beyond the goal is not in the way (type 2)
 
         mode = self.selector.select(d_ro, cos_angle)  # Fig. 2
         if mode is Mode.AVOID_TYPE1 and not self.obstacle_types:
@@ -141,7 +141,7 @@ class CobotGearController(SafeController):
             force = repulsive_force(imminent, n_ro, d_ro, v_dir, n_rg, toward_base, p, self._senses)
             degenerate = force.degenerate
             if p.c_rule == "latched" and self._senses is None and not degenerate:
-                self._senses = force.senses  # I21: the sense is kept for the episode
+                self._senses = force.senses  # the sense is kept for the episode
             v_rep = repulsive_velocity(v_r, force.total, p)  # eqs. (12), (15)
             if self.predictor is not None:
                 ex = self.predictor.back_off(n_ro)
@@ -176,7 +176,7 @@ class CobotGearController(SafeController):
 
     def _robot_point(self, state: ControlState, hand: Vec3, tcp: Vec3) -> Vec3:
         """x_R of eqs. (4)-(16) (m): the TCP, or with ``robot_point = "rigid_end"`` the
-        point of the rigid end (wrist 3 joint to TCP) nearest to the hand (I22). With the
+        point of the rigid end (wrist 3 joint to TCP) nearest to the hand. With the
         tool orientation held, every point of it moves with the TCP's translation, so v_rep
         applies as is."""
         wrist = state.robot.wrist_in_base
@@ -189,7 +189,8 @@ class CobotGearController(SafeController):
     @staticmethod
     def _toward_base(tcp: Vec3) -> Vec3:
         """The reference "toward the robot base" of the c1/c2 rule: -x_R (eqs. 7, 10, m).
-        The horizontal reading (I20) uses its horizontal part, toward the base axis."""
+        The horizontal reading (``rotation_plane``) uses its horizontal part, toward the
+        base axis."""
         return (-tcp[0], -tcp[1], -tcp[2])
 
     def _free_drive(self, d_ro: float, t_s: float) -> ControlOutput:

@@ -2,7 +2,7 @@
 reference. It ignores the hand entirely: no avoidance, no free drive, no protective stop.
 
     e = x_R - x_G                           (1)  m
-    v_PC = xdot_G - k_PC1 tanh(k_PC2 e)     (2)  m/s, |v_PC| <= v_max (sign: I1)
+    v_PC = xdot_G - k_PC1 tanh(k_PC2 e)     (2)  m/s, |v_PC| <= v_max (sign corrected)
     qdot_PC = J^-1 v_PC                     (3)  rad/s, here damped least squares (base.py)
 """
 

@@ -46,8 +46,8 @@ class SsmParams(BaseModel):
 class ControllerParams(BaseModel):
     """Gains and thresholds of the CobotGear controller (paper section II-B).
 
-    Distances in metres, speeds in m/s, angles in degrees, as the key names say where
-    the issue's fixed names (``d_at``, ``d_act``, ``d_dct``) do not.
+    Distances in metres, speeds in m/s, angles in degrees, as the key names say; the
+    paper's symbols ``d_at``, ``d_act`` and ``d_dct`` are distances in metres.
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True)
@@ -74,7 +74,7 @@ class ControllerParams(BaseModel):
         ge=0.0,
         le=1.0,
         description="the blend weight fades in over this outer band of the zone, so the "
-        "command does not jump at d_AT (I24), m, at most half the zone (d_AT - d_ACT) / 2; "
+        "command does not jump at d_AT, m, at most half the zone (d_AT - d_ACT) / 2; "
         "0 is the printed blend",
     )
     tanh_form: TanhForm = Field("norm", description="reading of tanh in eq. (2)")
@@ -109,12 +109,12 @@ class ControllerParams(BaseModel):
     robot_point: RobotPoint = Field(
         "rigid_end",
         description="x_R of the avoidance law: the TCP (printed), or the point of the rigid "
-        "end (wrist 3 joint to TCP: wrist 3 link and tool) nearest to the hand (I22)",
+        "end (wrist 3 joint to TCP: wrist 3 link and tool) nearest to the hand",
     )
     goal_first: bool = Field(
         True,
         description="an obstacle farther than the goal is never imminent (type 2), so no "
-        "rotational force acts once the goal is the nearer of the two (I23; paper: off)",
+        "rotational force acts once the goal is the nearer of the two (paper: off)",
     )
     k_ori: float = Field(2.0, ge=0.0, le=50.0, description="orientation-hold gain, 1/s")
     omega_max_radps: float = Field(0.5, gt=0.0, le=10.0, description="tool angular speed cap")

@@ -20,7 +20,7 @@ def position_velocity(
     """Eq. (2), sign corrected: v_PC = xdot_G - k_PC1 tanh(k_PC2 e), then |v_PC| <= v_max.
 
     As printed, with e = x_R - x_G, eq. (2) adds +k_PC1 tanh(k_PC2 e) and drives the TCP
-    away from the goal; the minus sign makes it converge (docs/interpretation.md, I1).
+    away from the goal; the minus sign makes it converge (e . v_PC <= 0 for every e).
     ``tanh_form = "elementwise"`` applies tanh per axis as printed; ``"norm"`` applies it to
     |e| and keeps the direction of e, so that paths are straight lines. Eq. (3) is the
     joint-space mapping (joint_mapping.py).

@@ -59,7 +59,8 @@ def toward_base_perpendicular(n_ro: Sequence[float], toward_base: Sequence[float
 
 def _sense(direction: Vec3, toward_base: Sequence[float], sense: float | None) -> float:
     """The constant c of eqs. (7) and (10): +1 when ``direction`` points toward the base
-    (angle below pi/2), else -1; a latched ``sense`` (I21) replaces the rule."""
+    (angle below pi/2), else -1; a latched ``sense`` (the episode's first) replaces the
+    rule."""
     if sense is not None:
         return sense
     return 1.0 if dot(direction, v3(toward_base)) > 0.0 else -1.0
@@ -77,8 +78,8 @@ def rotational_direction(
     angle between n_b and the robot-base direction ``toward_base`` (the paper's -x_R) is
     below pi/2, else -1. When aux is (nearly) parallel to n_RO, or zero, a and b vanish:
     the head-on case that the type-1 branch exists for. Then the direction is the one
-    perpendicular to n_RO that points most toward the base (docs/interpretation.md, I4),
-    which is what the c rule selects anyway. ``sense`` given: c is that value (I21).
+    perpendicular to n_RO that points most toward the base, which is what the c rule
+    selects anyway. ``sense`` given: c is that value (latched for the episode).
     """
     aux3, n = v3(aux), v3(n_ro)
     b = cross(cross(aux3, n), n)
@@ -102,15 +103,15 @@ def horizontal_direction(
     toward_base: Sequence[float],
     sense: float | None = None,
 ) -> RotationalTerm:
-    """The ``rotation_plane = "horizontal"`` reading (I20): eqs. (5)-(6) / (8)-(9) and the
+    """The ``rotation_plane = "horizontal"`` reading: eqs. (5)-(6) / (8)-(9) and the
     c rule applied to the horizontal projections of ``aux``, n_RO and ``toward_base``, so
     that the rotational force lies along the horizontal tangent t = n_RO x z: a rotation
     about the vertical through the obstacle (with n_RO horizontal, the printed direction).
 
     The returned ``c`` is the rotation sense about +z (direction = c t / |t|), which is
-    continuous as the TCP moves around the hand; a latched ``sense`` (I21) replaces what
-    the printed equations give. In the head-on case (aux parallel to n_RO) the I4 fallback
-    within the horizontal plane is the tangent signed toward the base. Only a vertical n_RO
+    continuous as the TCP moves around the hand; a latched ``sense`` replaces what the
+    printed equations give. In the head-on case (aux parallel to n_RO) the fallback within
+    the horizontal plane is the tangent signed toward the base. Only a vertical n_RO
     falls back to the 3-D rule (degenerate).
     """
     n = v3(n_ro)
@@ -123,7 +124,7 @@ def horizontal_direction(
         base_h = horizontal(toward_base)
         printed = rotational_direction(horizontal(aux), n_h, base_h)
         along = dot(printed.direction, tangent) if not printed.degenerate else 0.0
-        if along == 0.0:  # head-on: the tangent signed toward the base (I4)
+        if along == 0.0:  # head-on: the tangent signed toward the base
             along = dot(tangent, base_h)
         sense = 1.0 if along > 0.0 else -1.0
     return RotationalTerm((sense * tangent[0], sense * tangent[1], 0.0), sense, False)
@@ -155,7 +156,7 @@ def repulsive_force(
 
     ``v_dir`` is the TCP velocity used for a_1 (eq. 5), ``n_rg`` the unit TCP-to-goal
     vector used for a_2 (eq. 8), ``toward_base`` the reference of the c rule (-x_R).
-    ``senses``: latched (c1, c2) that replace the c rule (I21), or None for the rule.
+    ``senses``: latched (c1, c2) that replace the c rule, or None for the rule.
     """
     f1 = f_rep1(n_ro, rho_m, params)
     if not imminent:
