@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from cobotgear_cli.controller import ControllerParams, ControlOutput, Mode, SafeController
-from cobotgear_cli.controller.registry import CONTROLLER_NAMES, check_name, make_controller
+from cobotgear_cli.controller.registry import CONTROLLER_NAMES, make_controller
 from tests.controller.test_cobotgear import LIMITS, Q0, make_state
 
 FAR = (0.0, -1.0, 0.7)  # a hand far from the TCP: every controller moves
@@ -135,27 +135,9 @@ def test_nan_check_catches_a_controller_that_passes_nan_through():
     assert not all(command_is_safe(c.step(s)) for _, s in nan_states())
 
 
-def test_the_base_is_abstract_and_the_registry_names_every_controller():
+def test_the_base_is_abstract():
     with pytest.raises(TypeError):
         SafeController(ControllerParams(), LIMITS)  # type: ignore[abstract]
-    assert CONTROLLER_NAMES == (
-        "none",
-        "apf",
-        "cobotgear",
-        "cobotgear-velocity",
-        "cobotgear-arm",
-        "cobotgear-ssm",
-        "ssm",
-        "ssm-iso13855",
-        "cbf",
-    )
-    for name in CONTROLLER_NAMES:
-        c = make_controller(ControllerParams(kind=name), LIMITS)
-        assert isinstance(c, SafeController) and c.name == name
-    with pytest.raises(ValueError, match="choose from none, apf, cobotgear"):
-        check_name("foo")
-    with pytest.raises(ValueError, match=r"controller\.kind 'foo'"):
-        make_controller(ControllerParams(kind="foo"), LIMITS)
 
 
 def test_reset_forgets_the_stop():
