@@ -25,7 +25,7 @@ from cobotgear_cli.robot.urdf import ur10_urdf
 UR10_SPEED_LIMITS_RADPS = np.array([2.0944, 2.0944, 3.1416, 3.1416, 3.1416, 3.1416])
 #: Joint acceleration limits, rad/s^2: the largest speedj acceleration the configuration
 #: accepts (``robot.joint_accel_radps2`` <= 40); the loop ramps at the configured value.
-UR10_ACCEL_LIMITS_RADPS2 = np.full(6, 40.0)
+UR10_ACCEL_LIMITS_RADPS2 = np.full(len(UR10_SPEED_LIMITS_RADPS), 40.0)
 #: Elbow-up, tool-down seed for inverse kinematics (rad); its pan angle is re-aimed.
 ELBOW_UP_SEED_RAD = np.array([0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0])
 #: The arm's links as capsules for ``cobotgear-arm``, ``ssm`` and ``cbf``: (name, parent

@@ -53,7 +53,7 @@ class Admittance:
         self.v_mps = v if np.all(np.isfinite(v)) else np.zeros(3)
         twist = np.concatenate([self.v_mps, np.zeros(3)])
         j = jacobian_in_base
-        jjt = j @ j.T + (DLS_LAMBDA**2) * np.eye(6)
+        jjt = j @ j.T + (DLS_LAMBDA**2) * np.eye(len(twist))
         dq = j.T @ np.linalg.solve(jjt, twist)
         q = np.asarray(q, dtype=float)
         if self.q_ref is None:

@@ -51,7 +51,10 @@ def _world(
 ) -> World:
     model = robot_model((0.0, 0.0, 0.0))
     efforts = tuple(model.effort_limits_nm.tolist())
-    return World(WorldSpec(physics_hz, pedestal_height_m, efforts, tool_offset, tool_radius_m))
+    joints = model.joint_names
+    return World(
+        WorldSpec(physics_hz, pedestal_height_m, efforts, joints, tool_offset, tool_radius_m)
+    )
 
 
 def forget_worlds() -> None:

@@ -13,7 +13,6 @@ from typing import Protocol
 
 import numpy as np
 
-from cobotgear_cli.robot.model import JOINT_NAMES
 from cobotgear_cli.robot.urdf import TOOL_LINK, share_dir, ur10_urdf, ur10_with_tool_urdf
 from cobotgear_cli.sim.bullet import pb
 from cobotgear_cli.sim.pose import HumanPose
@@ -35,13 +34,15 @@ class HumanExtras(Protocol):
 
 @dataclass(frozen=True, slots=True)
 class WorldSpec:
-    """World parameters: physics rate (Hz), pedestal height (m), joint efforts (N m), and
-    the tool: a collision cylinder of ``tool_radius_m`` from tool0 to the TCP at
-    ``tool_offset`` (m, flange frame); no tool body for a zero offset."""
+    """World parameters: physics rate (Hz), pedestal height (m), joint efforts (N m), the
+    robot model's joint names (the order of every joint array), and the tool: a collision
+    cylinder of ``tool_radius_m`` from tool0 to the TCP at ``tool_offset`` (m, flange
+    frame); no tool body for a zero offset."""
 
     physics_hz: float
     pedestal_height_m: float
     effort_limits_nm: tuple[float, ...]
+    joint_names: tuple[str, ...]
     tool_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     tool_radius_m: float = 0.0175
 
@@ -86,7 +87,7 @@ class World:
             pb.getJointInfo(self.robot, j, physicsClientId=c)[12].decode(): j
             for j in range(pb.getNumJoints(self.robot, physicsClientId=c))
         }
-        self.joints = [names[n] for n in JOINT_NAMES]
+        self.joints = [names[n] for n in spec.joint_names]
         self._link_names = {j: n for n, j in links.items()}
         self._link_names[-1] = pb.getBodyInfo(self.robot, physicsClientId=c)[0].decode()
         self.tool0_link = links["tool0"]
