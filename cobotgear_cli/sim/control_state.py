@@ -13,7 +13,8 @@ import numpy as np
 from cobotgear_cli.controller import ControlState, HandEstimate, RobotState
 from cobotgear_cli.controller.base import SafeController
 from cobotgear_cli.controller.state import TrackedPoint, TrackedSegment
-from cobotgear_cli.robot.model import Kinematics, UR10Model
+from cobotgear_cli.robot.base import RobotModel
+from cobotgear_cli.robot.model import Kinematics
 
 
 def wants_point_jacobians(controller: SafeController) -> bool:
@@ -29,7 +30,7 @@ def control_state(
     hand: HandEstimate,
     goal: tuple[np.ndarray, np.ndarray, np.ndarray],
     *,
-    model: UR10Model | None = None,
+    model: RobotModel | None = None,
     tool_radius_m: float = 0.0,
     human_points: tuple[TrackedPoint, ...] = (),
     human_segments: tuple[TrackedSegment, ...] = (),
