@@ -15,11 +15,11 @@ from cobotgear_cli.controller.arm_params import ArmParams
 from cobotgear_cli.controller.joint_mapping import damped_least_squares, map_to_joints
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES, make_controller
 from cobotgear_cli.controller.state import JointLimits, PointJacobian, RobotState
-from cobotgear_cli.robot.base import RobotModel
+from cobotgear_cli.robot.base import RobotModel, joint_columns_in
 from cobotgear_cli.robot.model import UR10Model
 from cobotgear_cli.robot.urdf import share_dir
 from cobotgear_cli.sim import trace as trace_module
-from cobotgear_cli.sim.trace import TraceRecorder
+from cobotgear_cli.sim.trace import TraceRecorder, trace_columns
 
 PANDA_URDF = "example-robot-data/robots/panda_description/urdf/panda.urdf"
 FINGERS = ("panda_finger_joint1", "panda_finger_joint2")
@@ -173,6 +173,13 @@ def seven_joint_trace_is_right() -> bool:
 
 def test_a_seven_joint_trace_has_q7_and_dq7():
     assert seven_joint_trace_is_right()
+
+
+def test_the_trace_readers_find_seven_joint_columns():
+    """metrics, intercept and bench select the joint columns with ``joint_columns_in``."""
+    columns = [*trace_columns(7), "elbow_x", "q_x"]
+    assert joint_columns_in(columns, "q") == [f"q{i}" for i in range(1, 8)]
+    assert joint_columns_in(columns, "dq") == [f"dq{i}" for i in range(1, 8)]
 
 
 def test_negative_control_a_six_in_the_trace_columns_fails(monkeypatch):
