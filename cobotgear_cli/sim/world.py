@@ -13,7 +13,6 @@ from typing import Protocol
 
 import numpy as np
 
-from cobotgear_cli.robot.model import JOINT_NAMES
 from cobotgear_cli.robot.urdf import TOOL_LINK, share_dir, ur10_urdf, ur10_with_tool_urdf
 from cobotgear_cli.sim.bullet import pb
 from cobotgear_cli.sim.pose import HumanPose
@@ -35,13 +34,15 @@ class HumanExtras(Protocol):
 
 @dataclass(frozen=True, slots=True)
 class WorldSpec:
-    """World parameters: physics rate (Hz), pedestal height (m), joint efforts (N m), and
-    the tool: a collision cylinder of ``tool_radius_m`` from tool0 to the TCP at
-    ``tool_offset`` (m, flange frame); no tool body for a zero offset."""
+    """World parameters: physics rate (Hz), pedestal height (m), joint efforts (N m), the
+    robot model's joint names (the order of every joint array), and the tool: a collision
+    cylinder of ``tool_radius_m`` from tool0 to the TCP at ``tool_offset`` (m, flange
+    frame); no tool body for a zero offset."""
 
     physics_hz: float
     pedestal_height_m: float
     effort_limits_nm: tuple[float, ...]
+    joint_names: tuple[str, ...]
     tool_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     tool_radius_m: float = 0.0175
 
@@ -86,7 +87,7 @@ class World:
             pb.getJointInfo(self.robot, j, physicsClientId=c)[12].decode(): j
             for j in range(pb.getNumJoints(self.robot, physicsClientId=c))
         }
-        self.joints = [names[n] for n in JOINT_NAMES]
+        self.joints = [names[n] for n in spec.joint_names]
         self._link_names = {j: n for n, j in links.items()}
         self._link_names[-1] = pb.getBodyInfo(self.robot, physicsClientId=c)[0].decode()
         self.tool0_link = links["tool0"]
@@ -107,8 +108,8 @@ class World:
         self.hand_radius_m = float("nan")
         self.free_drive = False
         self._dt = 1.0 / spec.physics_hz
-        self._motor = np.zeros(6)  # the velocity target the motors have now (rad/s)
-        self._target = np.zeros(6)  # where speedj takes it (rad/s)
+        self._motor = np.zeros(len(self.joints))  # the motors' velocity target now (rad/s)
+        self._target = np.zeros(len(self.joints))  # where speedj takes it (rad/s)
         self._accel = math.inf  # speedj acceleration of the leading joint (rad/s^2)
         self._human_bodies: tuple[int, ...] = ()  # the extra_human ids
         self._ramping = False  # the motors have not reached the target yet
@@ -185,8 +186,8 @@ class World:
                 self._forearm_key = key
             self._forearm_at = None
             self.move_forearm(elbow, hand_in_base)
-        self._set_motors(np.zeros(6))
-        self.command_velocity(np.zeros(6))
+        self._set_motors(np.zeros(len(self.joints)))
+        self.command_velocity(np.zeros(len(self.joints)))
 
     def move_forearm(self, elbow_in_base: np.ndarray, hand_in_base: np.ndarray) -> None:
         """Place the forearm capsule between elbow and hand (its axis along elbow-hand)."""
