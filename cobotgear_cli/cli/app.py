@@ -52,7 +52,8 @@ _register()
 
 def main() -> None:
     """Entry point: usage errors (a bad option value, an unknown command) are one line and
-    exit code 2, like every other bad input; Ctrl-C exits with 130."""
+    exit code 2, like every other bad input; Ctrl-C exits with 130. Once the command has
+    ended, a late Ctrl-C cannot turn its exit into a traceback."""
     try:
         rv = app(standalone_mode=False)
     except (KeyboardInterrupt, Abort):
@@ -66,4 +67,6 @@ def main() -> None:
     except TyperException as exc:  # usage errors of Typer's click
         typer.secho(f"error: {exc.format_message()}", fg=typer.colors.RED, err=True)
         sys.exit(2)
+    finally:
+        ignore_further_interrupts()
     sys.exit(rv if isinstance(rv, int) else 0)

@@ -99,10 +99,14 @@ def parse_values(text: str | None) -> list[float] | None:
 
 
 def check_out(out: Path | None) -> None:
-    """Refuse an ``--out`` that is a file, or a folder that cannot be written, before
-    anything runs (InputFileError naming it)."""
+    """Refuse an ``--out`` that is a file, a folder that cannot be written, or one in a
+    place no output belongs (``study/folder.py``), before anything runs (InputFileError
+    naming it)."""
+    from cobotgear_cli.study.folder import check_location
+
     if out is None:
         return
+    check_location(out)
     if out.exists() and not out.is_dir():
         raise InputFileError(f"--out {out}: exists and is not a directory")
     probe = out

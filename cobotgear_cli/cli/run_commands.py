@@ -196,9 +196,9 @@ def figures(
     ],
 ) -> None:
     """Redraw the figures of RESULTS_DIR from its CSVs, without simulating."""
-    from cobotgear_cli.report.figures import draw_all
+    from cobotgear_cli.study.redraw import redraw
 
-    for p in draw_all(results_dir):
+    for p in redraw(results_dir):
         typer.echo(f"wrote {p}")
 
 

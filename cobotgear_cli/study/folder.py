@@ -9,10 +9,11 @@ reuse does with what is already there.
   ``DIR/.incomplete`` (the command's description, one line). ``figures`` refuses a
   marked folder, the owner check reads the mark as the folder's owner (so an interrupted
   evaluation stays an evaluation), and ``--resume`` finishes it.
-- **Reuse.** What a rerun replaces is moved into ``DIR/stale/<time>/`` before the first
-  write (:func:`rewriting`); when the command fails (anything but an interruption,
-  after which the folder is left marked and resumable), what it wrote is moved into
-  ``DIR/stale/<time>-failed/`` and the old entries are put back. A folder that holds
+- **Reuse.** What a rerun no longer produces goes into ``DIR/stale/<time>/`` and what it
+  writes anew is held aside before the first write (:func:`rewriting`); the held
+  entries are dropped once the command has finished. When it fails (anything but an
+  interruption, after which the folder is left marked and resumable), what it wrote is
+  moved into ``DIR/stale/<time>-failed/`` and every old entry is put back. A folder that holds
   files no cobotgear command wrote (no ownership file, no mark) has every entry moved
   aside before the first write: a user's file is never overwritten.
 """
@@ -20,16 +21,23 @@ reuse does with what is already there.
 from __future__ import annotations
 
 import os
+import shutil
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from cobotgear_cli.errors import CobotGearError, InputFileError, Interrupted
 from cobotgear_cli.outputs import atomic_write_text
 from cobotgear_cli.study.lock import LOCK_NAME
-from cobotgear_cli.study.outdir import STALE, move_stale, stale_dest
+from cobotgear_cli.study.outdir import (
+    INCOMPLETE_MARK,
+    STALE,
+    incomplete_owner,
+    move_stale,
+    stale_dest,
+)
 
-INCOMPLETE_MARK = ".incomplete"
 #: The files that make a folder a cobotgear command's (experiment.json: run and sweep;
 #: evaluation.json: evaluate; claims.csv: the root of reproduce).
 OWNER_FILES = ("experiment.json", "evaluation.json", "claims.csv")
@@ -38,17 +46,6 @@ _PACKAGE = Path(__file__).resolve().parents[1]
 
 class FolderIncomplete(CobotGearError):
     """A folder whose command has not finished (interrupted, killed, or still running)."""
-
-
-def incomplete_owner(out: Path) -> str | None:
-    """The description of the command that marked ``out`` incomplete, or None."""
-    try:
-        text = (out / INCOMPLETE_MARK).read_text(encoding="utf-8").strip()
-    except FileNotFoundError:
-        return None
-    except (OSError, UnicodeDecodeError):
-        return "an unreadable .incomplete mark"
-    return text or "an unnamed command"
 
 
 def check_complete(out: Path) -> None:
@@ -88,6 +85,16 @@ def foreign_entries(out: Path) -> list[Path]:
     return sorted(p for p in out.iterdir() if p.name not in (STALE, LOCK_NAME))
 
 
+def _under(path: Path, folders: Iterable[Path]) -> bool:
+    return any(f == path or f in path.parents for f in folders)
+
+
+def _outermost(paths: Iterable[Path]) -> list[Path]:
+    """``paths`` without repeats and without those inside another one of them."""
+    unique = list(dict.fromkeys(paths))
+    return [p for p in unique if not any(q in p.parents for q in unique)]
+
+
 def _entries(out: Path) -> set[Path]:
     """The top-level entries of ``out`` and its run folders (what a command writes)."""
     found = {p for p in out.iterdir() if p.name not in (STALE, LOCK_NAME, INCOMPLETE_MARK)}
@@ -97,32 +104,51 @@ def _entries(out: Path) -> set[Path]:
     return found
 
 
+@dataclass(slots=True)
+class Rewrite:
+    """A rewrite in progress: ``dest`` is this command's ``stale/<time>/`` folder and
+    ``moved`` lists what went there (callers that move more aside append to it)."""
+
+    dest: Path
+    moved: list[Path] = field(default_factory=list)
+
+
 @contextmanager
-def rewriting(out: Path, owner: str, replaced: Iterable[Path]) -> Iterator[list[Path]]:
-    """Mark ``out`` incomplete for ``owner``, move ``replaced`` (and, in a folder no
-    command owns, every entry) into ``out/stale/<time>/`` and yield the list of where they
-    went (the caller may add to it). On success the mark is removed; on an interruption
-    it stays; on any other failure what the command wrote is moved into
-    ``out/stale/<time>-failed/`` and the old entries are put back (the mark removed unless
-    the folder was already incomplete before)."""
+def rewriting(
+    out: Path, owner: str, stale: Iterable[Path] = (), replaced: Iterable[Path] = ()
+) -> Iterator[Rewrite]:
+    """Rewrite ``out`` for the command ``owner`` (its description).
+
+    Before the first write: the mark is set; ``stale`` entries (that the command neither
+    produces nor keeps) and, in a folder no command owns, every entry go to
+    ``out/stale/<time>/``; ``replaced`` entries (that the command writes anew under the
+    same name) go to a hidden folder beside them. On success the mark and the replaced
+    entries are removed. On an interruption the mark stays (the folder is resumable). On
+    any other failure what the command wrote is moved into ``out/stale/<time>-failed/``,
+    every moved entry is put back, and the mark is as it was before."""
     out.mkdir(parents=True, exist_ok=True)
     was_incomplete = incomplete_owner(out)
-    dest = stale_dest(out)
-    aside = list(dict.fromkeys([*foreign_entries(out), *replaced]))
-    moved = move_stale(out, aside, dest)
+    rw = Rewrite(stale_dest(out))
+    held = rw.dest.with_name(f".replaced-{rw.dest.name}")
+    aside = _outermost([*foreign_entries(out), *stale])
+    again = [p for p in _outermost(replaced) if p.exists() and not _under(p, aside)]
+    rw.moved.extend(move_stale(out, aside, rw.dest))
+    back = dict(zip(aside, rw.moved, strict=True))
+    back.update(zip(again, move_stale(out, again, held), strict=True))
     before = _entries(out)
     atomic_write_text(out / INCOMPLETE_MARK, owner + "\n")
     try:
-        yield moved
+        yield rw
     except (Interrupted, KeyboardInterrupt):
         raise
     except BaseException:
-        _restore(out, before, dict(zip(aside, moved, strict=True)), dest)
+        _restore(out, before, back, rw.dest)
         if was_incomplete is None:
             (out / INCOMPLETE_MARK).unlink(missing_ok=True)
         else:
             atomic_write_text(out / INCOMPLETE_MARK, was_incomplete + "\n")
         raise
+    shutil.rmtree(held, ignore_errors=True)
     (out / INCOMPLETE_MARK).unlink(missing_ok=True)
 
 

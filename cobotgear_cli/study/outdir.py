@@ -32,10 +32,31 @@ def _describe(experiment: str, sweep: str) -> str:
 REPRODUCE_MARK = "claims.csv"
 
 
+#: The mark a command keeps in its folder until it finishes (``study/folder.py``).
+INCOMPLETE_MARK = ".incomplete"
+
+
+def describe(experiment: str | None, sweep: str = "none") -> str:
+    """How a command is named in the incomplete mark and in messages: ``evaluate`` for
+    ``experiment=None``, else the experiment's run or sweep."""
+    return "evaluate" if experiment is None else _describe(experiment, sweep)
+
+
+def incomplete_owner(out: Path) -> str | None:
+    """The description of the command that marked ``out`` incomplete, or None."""
+    try:
+        text = (out / INCOMPLETE_MARK).read_text(encoding="utf-8").strip()
+    except FileNotFoundError:
+        return None
+    except (OSError, UnicodeDecodeError):
+        return "an unreadable .incomplete mark"
+    return text or "an unnamed command"
+
+
 def check_owner(out: Path, experiment: str | None, sweep: str = "none") -> None:
-    """Refuse ``out`` when it holds another command's results; ``experiment=None`` is
-    ``evaluate``."""
-    mine = "evaluate" if experiment is None else _describe(experiment, sweep)
+    """Refuse ``out`` when it holds another command's results, finished or not (the
+    incomplete mark names its command); ``experiment=None`` is ``evaluate``."""
+    mine = describe(experiment, sweep)
     theirs = None
     if (out / REPRODUCE_MARK).is_file():  # the root of a `cobotgear reproduce --out`
         theirs = "reproduce"
@@ -50,10 +71,14 @@ def check_owner(out: Path, experiment: str | None, sweep: str = "none") -> None:
             held = "an unreadable experiment.json"
         if held != mine:
             theirs = held
+    marked = incomplete_owner(out)
+    unfinished = ""
+    if marked is not None and marked != mine:
+        theirs, unfinished = marked, " (unfinished: that command resumes it)"
     if theirs is not None:
         raise OutputConflict(
-            f"{out}: holds the results of '{theirs}', not '{mine}'; choose another --out "
-            "(or remove that folder) so that neither replaces the other"
+            f"{out}: holds the results of '{theirs}'{unfinished}, not '{mine}'; choose "
+            "another --out (or remove that folder) so that neither replaces the other"
         )
 
 

@@ -32,12 +32,13 @@ from cobotgear_cli.sim.setup import (
 )
 from cobotgear_cli.study.atomic import recover
 from cobotgear_cli.study.executor import run_ordered
+from cobotgear_cli.study.folder import rewriting
 from cobotgear_cli.study.identity import config_hash
 from cobotgear_cli.study.lock import output_lock
 from cobotgear_cli.study.outdir import (
     check_owner,
+    describe,
     move_stale,
-    stale_dest,
     stale_figures,
     stale_runs,
 )
@@ -233,37 +234,35 @@ def _execute_locked(
     rows: dict[str, dict] = finished_rows(p) if resume else {}
     kept = len(rows)
     order = {s.run_id: i for i, s in enumerate(p.runs)}
-    dest = stale_dest(out)
-    moved = move_stale(out, stale_runs(out, order), dest)
-    if not (out / "experiment.json").is_file():  # claim a new folder for this command
-        _write_experiment_json(p)
-    if rows:
-        write_summary(out, rows, order)
-    elif moved:  # the old summary lists runs that are no longer there
-        (out / "summary.csv").unlink(missing_ok=True)
-    new: list[RunSummary] = []
     todo = [spec for spec in p.runs if spec.run_id not in rows]
-    try:
-        for spec, res in run_ordered(_Job(p.sweep), todo, workers):
-            write_run(out, spec, res, p.sweep)
-            rows[spec.run_id] = res.summary.as_row()
-            new.append(res.summary)
-            write_summary(out, rows, order)
-            if on_done is not None:
-                on_done(res.summary)
-    except (KeyboardInterrupt, BrokenProcessPool):
-        raise RunInterrupted(len(rows), len(p.runs), out) from None
-    _write_experiment_json(p)
+    again = [out / "summary.csv", *(out / "runs" / s.run_id for s in todo)]
+    new: list[RunSummary] = []
     figures: list[Path] = []
-    if draw is not None:
-        figures = draw(out)
-        moved += move_stale(out, stale_figures(out, figures, RUN_FIGURES), dest)
+    with rewriting(out, describe(p.experiment, p.sweep), stale_runs(out, order), again) as rw:
+        if not (out / "experiment.json").is_file():  # claim a new folder for this command
+            _write_experiment_json(p)
+        if rows:
+            write_summary(out, rows, order)
+        try:
+            for spec, res in run_ordered(_Job(p.sweep), todo, workers):
+                write_run(out, spec, res, p.sweep)
+                rows[spec.run_id] = res.summary.as_row()
+                new.append(res.summary)
+                write_summary(out, rows, order)
+                if on_done is not None:
+                    on_done(res.summary)
+        except (KeyboardInterrupt, BrokenProcessPool):
+            raise RunInterrupted(len(rows), len(p.runs), out) from None
+        _write_experiment_json(p)
+        if draw is not None:
+            figures = draw(out)
+            rw.moved += move_stale(out, stale_figures(out, figures, RUN_FIGURES), rw.dest)
     return ExperimentResult(
         p,
         tuple(sorted(new, key=lambda s: order[s.run_id])),
         tuple(rows[k] for k in sorted(rows, key=order.__getitem__)),
         kept=kept,
-        stale=tuple(moved),
+        stale=tuple(rw.moved),
         figures=tuple(figures),
     )
 

@@ -56,22 +56,25 @@ def test_inside_another_commands_run_or_figures_is_refused(tmp_path, inner):
 
 def test_a_finished_rewrite_clears_the_mark_and_keeps_the_old_aside(tmp_path):
     out = _owned(tmp_path / "o")
-    with rewriting(out, "point-to-point run", [out / "summary.csv", out / "runs" / "a"]) as moved:
-        assert incomplete_owner(out) == "point-to-point run"
-        with pytest.raises(FolderIncomplete, match="'point-to-point run' did not finish"):
+    (out / "runs" / "gone").mkdir()
+    with rewriting(out, "run", [out / "runs" / "gone"], [out / "summary.csv"]) as rw:
+        assert incomplete_owner(out) == "run"
+        assert not (out / "summary.csv").exists()
+        with pytest.raises(FolderIncomplete, match="'run' did not finish"):
             check_complete(out)
         (out / "summary.csv").write_text("new\n")
     check_complete(out)
     assert not (out / INCOMPLETE_MARK).exists()
     assert (out / "summary.csv").read_text() == "new\n"
-    assert [p.read_text() for p in moved if p.is_file()] == ["old\n"]
+    assert rw.moved == [rw.dest / "runs" / "gone"] and rw.dest.parent == out / "stale"
+    assert [p.name for p in (out / "stale").iterdir()] == [rw.dest.name]  # replaced: dropped
 
 
 def test_a_failed_rewrite_puts_the_old_results_back(tmp_path):
     out = _owned(tmp_path / "o")
     with (
         pytest.raises(OSError, match="File too large"),
-        rewriting(out, "sweep", [out / "summary.csv", out / "runs" / "a"]),
+        rewriting(out, "sweep", [out / "runs" / "a"], [out / "summary.csv"]),
     ):
         (out / "summary.csv").write_text("half\n")
         (out / "runs" / "b").mkdir()
@@ -85,7 +88,7 @@ def test_a_failed_rewrite_puts_the_old_results_back(tmp_path):
 
 def test_an_interrupted_rewrite_stays_marked(tmp_path):
     out = _owned(tmp_path / "o")
-    with pytest.raises(Interrupted), rewriting(out, "evaluate", [out / "summary.csv"]):
+    with pytest.raises(Interrupted), rewriting(out, "evaluate", replaced=[out / "summary.csv"]):
         raise Interrupted("stop")
     assert incomplete_owner(out) == "evaluate"
 
@@ -97,7 +100,7 @@ def test_a_users_own_files_are_moved_aside_not_overwritten(tmp_path):
     (out / "figures" / "my_plot.png").write_text("png")
     assert {p.name for p in foreign_entries(out)} == {"summary.csv", "figures"}
     assert foreign_entries(_owned(tmp_path / "o")) == []  # the negative control
-    with rewriting(out, "point-to-point run", []):
+    with rewriting(out, "point-to-point run"):
         (out / "summary.csv").write_text("tool\n")
     kept = next((out / "stale").iterdir())
     assert (kept / "summary.csv").read_text() == "my data\n"

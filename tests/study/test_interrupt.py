@@ -16,6 +16,12 @@ from tests.study.test_executor import ROOT, _alive, _children, _wait
 VALUES = "0.1,0.12,0.14,0.16,0.18,0.2,0.22,0.24,0.26,0.28,0.3"
 
 
+def _default_ctrl_c() -> None:
+    """A shell's background job (and so a test runner started as one) inherits SIGINT
+    ignored; the command must see Ctrl-C as a terminal user's does."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _interrupted_sweep(tmp_path, presses: int) -> tuple[int | None, str, list[int]]:
     env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
     cmd = [sys.executable, "-m", "cobotgear_cli", "sweep", "--param", "d_at", "--values"]
@@ -27,6 +33,7 @@ def _interrupted_sweep(tmp_path, presses: int) -> tuple[int | None, str, list[in
         env=env,
         cwd=ROOT,
         start_new_session=True,  # its own process group, like a shell job
+        preexec_fn=_default_ctrl_c,
     )
     workers: list[int] = []
     try:
