@@ -20,6 +20,7 @@ reuse does with what is already there.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 from collections.abc import Iterable, Iterator
@@ -149,6 +150,8 @@ def rewriting(
             atomic_write_text(out / INCOMPLETE_MARK, was_incomplete + "\n")
         raise
     shutil.rmtree(held, ignore_errors=True)
+    with contextlib.suppress(OSError):  # no empty stale/ left behind
+        rw.dest.parent.rmdir()
     (out / INCOMPLETE_MARK).unlink(missing_ok=True)
 
 
