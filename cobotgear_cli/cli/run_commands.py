@@ -42,6 +42,7 @@ RUN_COMMANDS = {
 }
 POINT_COLUMNS = [
     "run_id",
+    "controller",
     "reached_goal",
     "duration_s",
     "min_d_ro_m",
@@ -51,6 +52,7 @@ POINT_COLUMNS = [
 ]
 TASK_COLUMNS = [
     "run_id",
+    "controller",
     "laps",
     "objects_placed",
     "task_time_s",
@@ -91,7 +93,8 @@ def _experiment(req: ExperimentRequest, workers_max: int) -> None:
     df = done.result.summary
     is_task = bool(p.runs) and p.runs[0].config.task.kind != "point_to_point"
     cols = TASK_COLUMNS if is_task else POINT_COLUMNS
-    typer.echo(df[cols].to_string(index=False, float_format=_short))
+    table = df[[c for c in cols if c in df]].dropna(axis="columns", how="all")  # no NaN column
+    typer.echo(table.to_string(index=False, float_format=_short, na_rep="-"))
     pngs = ", ".join(str(f) for f in done.figures if f.suffix == ".png")
     gifs = sorted(p.out_dir.glob("runs/*/animation.gif"))
     if gifs:
@@ -109,7 +112,8 @@ def _experiment(req: ExperimentRequest, workers_max: int) -> None:
         more = f" and {len(res.stale) - 4} more" if len(res.stale) > 4 else ""
         typer.echo(f"moved aside what this command does not produce: {names}{more} -> {where}/")
     typer.echo(
-        f"wrote {p.out_dir}/summary.csv, {len(p.runs)} traces, {pngs} "
+        f"wrote {p.out_dir}/summary.csv, {len(p.runs)} trace{'s' if len(p.runs) != 1 else ''}, "
+        f"{pngs} "
         f"in {time.perf_counter() - t0:.1f} s"
     )
     if done.geometry is not None:

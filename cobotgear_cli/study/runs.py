@@ -90,10 +90,15 @@ class RunInterrupted(Interrupted):
 
 
 def _run_id(cfg: ExperimentConfig, scenario: str, seed: int) -> str:
+    """The run's folder name; a controller other than the default is named at its end
+    (``triangle__reaches__seed0__ssm``), so that two controllers' runs never share one."""
     c = cfg.controller
     if cfg.task.kind == "point_to_point":
-        return f"{scenario}__theta{c.theta_obs_deg:g}__dat{c.d_at:g}"
-    return f"{cfg.experiment.name}__{scenario}__seed{seed}"
+        rid = f"{scenario}__theta{c.theta_obs_deg:g}__dat{c.d_at:g}"
+    else:
+        rid = f"{cfg.experiment.name}__{scenario}__seed{seed}"
+    default = type(c).model_fields["kind"].default
+    return rid if c.kind == default else f"{rid}__{c.kind}"
 
 
 def sweep_configs(
