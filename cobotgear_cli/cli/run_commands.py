@@ -83,6 +83,8 @@ def _experiment(req: ExperimentRequest, workers_max: int) -> None:
     check_out(req.out)
     p = plan_request(req)
     preflight(p)
+    default = "" if req.out else " (the default --out, under the working directory)"
+    typer.echo(f"output: {p.out_dir.resolve()}{default}", err=True)
     label = f"{p.experiment} {'sweep ' + p.sweep if p.sweep != 'none' else 'run'}"
     todo = runs_to_do(p, req.resume)
     workers = cap_workers(req.workers, workers_max, todo)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import difflib
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -115,7 +115,24 @@ def load_config(
         raise ConfigError(f"{path}: invalid TOML: {exc}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError(f"{path}: cannot read: {exc}") from None
+    _resolve_paths(data, path.resolve().parent)
     return config_from_dict(data, str(path), overrides, values)
+
+
+#: Config keys that name a file: a relative path is resolved against the folder of the
+#: file that gives it (a TOML file's folder; the working directory for ``--set``).
+PATH_KEYS = ("human.replay_csv",)
+
+
+def _resolve_paths(data: dict[str, Any], folder: Path, keys: Iterable[str] = PATH_KEYS) -> None:
+    for key in keys:
+        *parents, leaf = key.split(".")
+        node: Any = data
+        for part in parents:
+            node = node.get(part) if isinstance(node, dict) else None
+        if isinstance(node, dict) and isinstance(node.get(leaf), str) and node[leaf]:
+            given = Path(node[leaf]).expanduser()
+            node[leaf] = str(given if given.is_absolute() else folder / given)
 
 
 def config_from_dict(
@@ -133,6 +150,7 @@ def config_from_dict(
         key, value = parse_set(item)
         set_keys.extend(leaf_keys(key, value))
         _apply(data, key, value)
+        _resolve_paths(data, Path.cwd(), [k for k in PATH_KEYS if k == key])
         src = f"{source} with --set"
     for key, value in (values or {}).items():
         _apply(data, key, _deep_copy(value))
