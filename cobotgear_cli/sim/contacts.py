@@ -13,11 +13,11 @@ into the impact: after a step the contact impulse has already stopped the link):
   robot does not bring) and its effective mass along the normal (pinocchio,
   ``robot/effective_mass.py``);
 - the human point's velocity (the body's pose now and one step earlier, finite difference);
-- the closing speed along the normal and the transferred energy (``analysis/pfl.py``).
+- the closing speed along the normal and the transferred energy (``safety/pfl.py``).
 
 ``ssm_sample`` runs at every trace sample: the time during which a moving robot (TCP faster
 than 0.01 m/s, not in free drive) is closer to a human body than the protective distance
-S_p computed with the human's real speed toward the TCP (``analysis/separation.py``).
+S_p computed with the human's real speed toward the TCP (``safety/separation.py``).
 """
 
 from __future__ import annotations
@@ -26,19 +26,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from cobotgear_cli.analysis.pfl import (
+from cobotgear_cli.config import ExperimentConfig
+from cobotgear_cli.robot.effective_mass import EffectiveMass
+from cobotgear_cli.robot.model import UR10Model
+from cobotgear_cli.safety.pfl import (
     MOVING_SPEED_MPS,
     ContactEvent,
     contact_event,
     region_limits,
     transferred_energy_j,
 )
-from cobotgear_cli.analysis.separation import protective_distance_m
-from cobotgear_cli.config import ExperimentConfig
-from cobotgear_cli.robot.effective_mass import EffectiveMass
-from cobotgear_cli.robot.model import UR10Model
+from cobotgear_cli.safety.separation import protective_distance_m
 from cobotgear_cli.sim.bullet import pb
-from cobotgear_cli.sim.world import CLEARANCE_CAP_M, World
+from cobotgear_cli.sim.proximity import CLEARANCE_CAP_M
+from cobotgear_cli.sim.world import World
 
 Pose = tuple[np.ndarray, np.ndarray]  # position (world, m), rotation matrix
 

@@ -14,7 +14,7 @@ from cobotgear_cli.sim.human import HandMotion
 from cobotgear_cli.sim.tracker import Tracker
 
 
-class FaultyTracker:
+class FaultyTracker(Tracker):
     """Wraps a tracker and applies the configured faults to what it delivers."""
 
     def __init__(self, inner: Tracker, faults: FaultsConfig):

@@ -20,19 +20,28 @@ from __future__ import annotations
 
 import bisect
 import math
-from dataclasses import dataclass
 from itertools import pairwise
 from typing import Protocol
 
 import numpy as np
 
 from cobotgear_cli.sim.pose import DEFAULT_OFFSETS, BodyOffsets, HumanPose
+from cobotgear_cli.tasks.plan import Carry, Segment
 
 Vec3 = tuple[float, float, float]
 
 
 class HandMotion(Protocol):
-    """Ground-truth hand centre and elbow (m, base frame) as functions of time (s)."""
+    """Ground-truth hand centre and elbow (m, base frame) and the whole pose as functions
+    of time (s); whether it is static; the scene objects it carries (pick and place) and
+    when its scripted part ends (s); the peak speed of any of its points (m/s, 0 when
+    ``human.max_speed_mps`` bounds it) and its own forearm length (m, None: from
+    ``human.elbow_offset``)."""
+
+    is_static: bool
+    carries: tuple[Carry, ...]
+    peak_speed_mps: float
+    forearm_length_m: float | None
 
     def position_at(self, t_s: float) -> np.ndarray: ...
 
@@ -41,7 +50,21 @@ class HandMotion(Protocol):
     def pose_at(self, t_s: float) -> HumanPose: ...
 
     @property
-    def is_static(self) -> bool: ...
+    def end_s(self) -> float: ...
+
+
+class MotionDefaults:
+    """What most motions declare: moving, carrying nothing, bounded by the config's peak
+    speed, with the configured forearm, no scripted end."""
+
+    is_static = False
+    carries: tuple[Carry, ...] = ()
+    peak_speed_mps = 0.0
+    forearm_length_m: float | None = None
+
+    @property
+    def end_s(self) -> float:
+        return 0.0
 
 
 def min_jerk(s: float) -> float:
@@ -55,17 +78,7 @@ def min_jerk_peak_speed(distance_m: float, duration_s: float) -> float:
     return 1.875 * distance_m / duration_s
 
 
-@dataclass(frozen=True, slots=True)
-class Segment:
-    """One minimum-jerk move from ``p0`` to ``p1`` starting at ``t0_s`` for ``duration_s``."""
-
-    t0_s: float
-    duration_s: float
-    p0: np.ndarray
-    p1: np.ndarray
-
-
-class _Posed:
+class _Posed(MotionDefaults):
     """``pose_at`` from ``position_at`` and ``elbow_at`` with the body's fixed offsets."""
 
     body_offsets: BodyOffsets = DEFAULT_OFFSETS
@@ -106,9 +119,8 @@ class StaticHand(_WithElbow):
 
 
 class SegmentMotion(_WithElbow):
-    """Piecewise minimum-jerk motion: rest at ``rest`` between the segments."""
-
-    is_static = False
+    """Piecewise minimum-jerk motion: rest at ``rest`` between the segments; ``carries``:
+    the scene objects the hand carries meanwhile."""
 
     def __init__(
         self,
@@ -116,7 +128,9 @@ class SegmentMotion(_WithElbow):
         segments: list[Segment],
         elbow_offset: Vec3,
         body_offsets: BodyOffsets = DEFAULT_OFFSETS,
+        carries: tuple[Carry, ...] = (),
     ):
+        self.carries = carries
         self.rest = np.array(rest, dtype=float)
         self.segments = sorted(segments, key=lambda s: s.t0_s)
         self._starts = [s.t0_s for s in self.segments]
@@ -191,8 +205,6 @@ class ReplayMotion(_Posed):
     """A recorded trajectory, linearly interpolated (held before the first and after the
     last sample)."""
 
-    is_static = False
-
     def __init__(
         self,
         t_s: np.ndarray,
@@ -200,8 +212,8 @@ class ReplayMotion(_Posed):
         elbow: np.ndarray,
         body_offsets: BodyOffsets = DEFAULT_OFFSETS,
     ):
-        # contiguous arrays: np.interp copies a strided one on every call (O(samples) per
-        # lookup: 10 000 lookups in a 1.4-million-sample file took 467 s, now milliseconds)
+        # contiguous arrays: np.interp copies a strided one on every call (a lookup would
+        # cost O(samples))
         self.t = np.ascontiguousarray(t_s)
         self.hand = hand
         self.elbow = elbow

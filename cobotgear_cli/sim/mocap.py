@@ -31,6 +31,7 @@ import numpy as np
 from cobotgear_cli.config.human_body import MocapConfig, motions_dir
 from cobotgear_cli.errors import InputFileError
 from cobotgear_cli.sim.bullet import pb
+from cobotgear_cli.sim.human import MotionDefaults
 from cobotgear_cli.sim.pose import POSE_POINTS, HumanPose
 
 #: humanoid.urdf joint indices (URDF_MAINTAIN_LINK_ORDER), as in humanoid_stable_pd.py.
@@ -228,12 +229,11 @@ def _rz(angle_rad: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-class MocapMotion:
+class MocapMotion(MotionDefaults):
     """A clip placed in the base frame: the person's root floor point at the first frame
     at ``placement.position``, facing ``placement.facing_deg``; the clip's floor at
-    ``floor_z_m`` (base frame). Clip time = ``start_s + speed_scale * t``."""
-
-    is_static = False
+    ``floor_z_m`` (base frame). Clip time = ``start_s + speed_scale * t``. Its peak speed
+    and forearm length are the clip's own."""
 
     def __init__(self, cfg: MocapConfig, floor_z_m: float):
         self.cfg = cfg

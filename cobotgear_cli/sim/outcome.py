@@ -7,8 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from cobotgear_cli.analysis.pfl import ContactEvent
 from cobotgear_cli.config import ExperimentConfig, Placement
+from cobotgear_cli.safety.pfl import ContactEvent
 from cobotgear_cli.sim.human import HandMotion
 from cobotgear_cli.sim.push import PushFn
 from cobotgear_cli.sim.tracker import Tracker

@@ -12,7 +12,6 @@ import numpy as np
 from cobotgear_cli.config import ExperimentConfig, HumanConfig, Placement
 from cobotgear_cli.errors import ConfigError, UnreachableError
 from cobotgear_cli.robot.model import UR10Model
-from cobotgear_cli.sim.body import extra_bodies_for
 from cobotgear_cli.sim.faults import FaultyTracker
 from cobotgear_cli.sim.human import (
     HandMotion,
@@ -21,6 +20,7 @@ from cobotgear_cli.sim.human import (
     random_reaches,
     reach_segments,
 )
+from cobotgear_cli.sim.human_placement import place_human
 from cobotgear_cli.sim.mocap import MocapMotion
 from cobotgear_cli.sim.pose import BodyOffsets
 from cobotgear_cli.sim.replay import load_replay
@@ -31,9 +31,6 @@ from cobotgear_cli.tasks.pick_place import human_plan
 
 #: Where the hand is parked for runs without the human (base frame, m): far behind the robot.
 FAR_AWAY_IN_BASE = (0.0, -3.0, 0.5)
-
-#: The forearm capsule as the world takes it: (elbow in base, radius m, length m).
-Forearm = tuple[np.ndarray, float, float]
 
 
 @lru_cache(maxsize=4)
@@ -102,7 +99,8 @@ def human_motion(cfg: ExperimentConfig, scenario: Placement, seed: int) -> HandM
     h = cfg.human
     offsets = body_offsets(h)
     if h.motion == "task":
-        return human_plan(cfg, offsets)[0]
+        segments, carries = human_plan(cfg)
+        return SegmentMotion(h.rest, segments, h.elbow_offset, offsets, carries)
     if h.motion == "static":
         return StaticHand(scenario.position, h.elbow_offset, offsets)
     if h.motion == "replay":
@@ -146,7 +144,7 @@ def contact_margin_m(cfg: ExperimentConfig, hand: HandMotion) -> float:
     peak when faster)."""
     if hand.is_static:
         return cfg.sim.contact_check_margin_m
-    speed = max(cfg.human.max_speed_mps, getattr(hand, "peak_speed_mps", 0.0))
+    speed = max(cfg.human.max_speed_mps, hand.peak_speed_mps)
     return cfg.sim.contact_check_margin_m + speed * cfg.sim.trace_period_s
 
 
@@ -154,18 +152,6 @@ def run_tracker(cfg: ExperimentConfig) -> Tracker:
     """The configured tracker model, wrapped in the fault injector when ``[faults]`` has any."""
     tracker = make_tracker(cfg.tracker)
     return FaultyTracker(tracker, cfg.faults) if cfg.faults.any else tracker
-
-
-def place_human(w: World, q0: np.ndarray, hand: HandMotion, h: HumanConfig) -> Forearm | None:
-    """Reset ``w`` with the robot at rest at ``q0`` and the human at its pose at t = 0;
-    returns the forearm capsule (elbow, radius m, length m) placed, or None."""
-    forearm = None
-    if h.forearm or h.body == "whole_arm":
-        length = getattr(hand, "forearm_length_m", None) or float(np.linalg.norm(h.elbow_offset))
-        forearm = (hand.elbow_at(0.0), h.forearm_radius_m, length)
-    w.reset(q0, hand.position_at(0.0), h.radius_m, forearm)
-    extra_bodies_for(w, h, hand.pose_at(0.0))
-    return forearm
 
 
 def check_start_clear(

@@ -10,6 +10,8 @@ Units: ``t`` s; ``q*`` rad; ``dq*`` rad/s; positions (``tcp_*``, ``goal_*``, ``h
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 
@@ -24,6 +26,27 @@ TRACE_COLUMNS = (
 )
 
 
+@dataclass(frozen=True, slots=True)
+class TraceSample:
+    """One trace row's measured values (units as in the module docstring); ``extra`` are
+    the tracked points' columns (``sim/points.py``)."""
+
+    t_s: float
+    mode: str
+    q: np.ndarray
+    dq: np.ndarray
+    tcp_velocity: np.ndarray
+    tcp: np.ndarray
+    goal: np.ndarray
+    hand: np.ndarray
+    hand_meas: np.ndarray
+    clearance_m: float
+    contact: bool
+    v_cmd: np.ndarray
+    blend_weight: float
+    extra: tuple[float, ...] | list[float] = ()
+
+
 class TraceRecorder:
     """Collects trace rows in memory; ``frame()`` returns them as a DataFrame."""
 
@@ -33,40 +56,24 @@ class TraceRecorder:
         self._rows: list[list[object]] = []
         self._extra = extra_columns
 
-    def record(
-        self,
-        t_s: float,
-        mode: str,
-        q: np.ndarray,
-        dq: np.ndarray,
-        tcp_velocity: np.ndarray,
-        tcp: np.ndarray,
-        goal: np.ndarray,
-        hand: np.ndarray,
-        hand_meas: np.ndarray,
-        clearance_m: float,
-        contact: bool,
-        v_cmd: np.ndarray,
-        blend_weight: float,
-        extra: list[float] | None = None,
-    ) -> None:
+    def record(self, s: TraceSample) -> None:
         self._rows.append(
             [
-                round(t_s, 9),
-                mode,
-                *q,
-                *dq,
-                *tcp,
-                *goal,
-                *hand,
-                *hand_meas,
-                float(np.linalg.norm(hand - tcp)),
-                clearance_m,
-                int(contact),
-                *v_cmd,
-                blend_weight,
-                float(np.linalg.norm(tcp_velocity)),
-                *(extra or ()),
+                round(s.t_s, 9),
+                s.mode,
+                *s.q,
+                *s.dq,
+                *s.tcp,
+                *s.goal,
+                *s.hand,
+                *s.hand_meas,
+                float(np.linalg.norm(s.hand - s.tcp)),
+                s.clearance_m,
+                int(s.contact),
+                *s.v_cmd,
+                s.blend_weight,
+                float(np.linalg.norm(s.tcp_velocity)),
+                *s.extra,
             ]
         )
 

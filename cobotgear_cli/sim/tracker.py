@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 
@@ -29,15 +28,22 @@ from cobotgear_cli.controller.state import HandEstimate
 from cobotgear_cli.sim.human import HandMotion
 
 
-class Tracker(Protocol):
-    name: str
+class Tracker:
+    """What every tracker model offers: ``reset`` per run (its seed), ``measure`` at a
+    control tick, and ``injected_ticks``, the ticks whose estimate a configured fault
+    changed (``sim/faults.py``; none for a plain model)."""
 
-    def reset(self, seed: int) -> None: ...
+    name = "tracker"
+    injected_ticks = 0
 
-    def measure(self, t_s: float, motion: HandMotion) -> HandEstimate: ...
+    def reset(self, seed: int) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def measure(self, t_s: float, motion: HandMotion) -> HandEstimate:  # pragma: no cover
+        raise NotImplementedError
 
 
-class IdealTracker:
+class IdealTracker(Tracker):
     """Reports the true hand centre with no latency or noise."""
 
     name = "ideal"
@@ -89,7 +95,7 @@ def _active(episodes: list[Episode], t_s: float) -> Episode | None:
     return None
 
 
-class _Sampled:
+class _Sampled(Tracker):
     """Sample clock, latency and per-sample noise shared by the real models."""
 
     name = "sampled"

@@ -17,9 +17,7 @@ from cobotgear_cli.robot.model import JOINT_NAMES
 from cobotgear_cli.robot.urdf import TOOL_LINK, share_dir, ur10_urdf, ur10_with_tool_urdf
 from cobotgear_cli.sim.bullet import pb
 from cobotgear_cli.sim.pose import HumanPose
-
-#: Clearances beyond this are reported as this value (m).
-CLEARANCE_CAP_M = 0.25
+from cobotgear_cli.sim.proximity import Proximity
 
 _RZ_PI = np.array([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
 _RZ_PI_DIAG = np.diag(_RZ_PI).copy()  # the same rotation as an elementwise product
@@ -46,8 +44,9 @@ class WorldSpec:
     tool_radius_m: float = 0.0175
 
 
-class World:
-    """One PyBullet DIRECT client holding the robot, pedestal, floor and hand."""
+class World(Proximity):
+    """One PyBullet DIRECT client holding the robot, pedestal, floor and hand; its contact
+    and clearance queries are ``sim/proximity.py``'s."""
 
     def __init__(self, spec: WorldSpec):
         self.spec = spec
@@ -287,52 +286,6 @@ class World:
         pb.stepSimulation(physicsClientId=self.client)
         if self._ramping:
             self._advance_motors()
-
-    # -- contact queries -----------------------------------------------------------------
-    def robot_link_names(self) -> dict[int, str]:
-        """The robot's PyBullet link indices (-1: the base) and their URDF link names."""
-        return dict(self._link_names)
-
-    def hand_in_contact(self) -> bool:
-        """True when any robot body (links and tool) touches a human body: the hand sphere,
-        the forearm capsule, or the whole-arm bodies."""
-        c = self.client
-        if pb.getContactPoints(self.robot, self.hand, physicsClientId=c):
-            return True
-        if self.forearm is not None and pb.getContactPoints(
-            self.robot, self.forearm, physicsClientId=c
-        ):
-            return True
-        return any(
-            pb.getContactPoints(self.robot, b, physicsClientId=c) for b in self._human_bodies
-        )
-
-    def scene_in_contact(self, ignore: set[int] | None = None) -> bool:
-        """True when a robot link touches a scene body other than those in ``ignore``."""
-        c = self.client
-        for body in self.scene_bodies:
-            if ignore and body in ignore:
-                continue
-            for pt in pb.getContactPoints(self.robot, body, physicsClientId=c):
-                if not (body == self.pedestal and pt[3] in (-1, 0)):  # base on its pedestal
-                    return True
-        return False
-
-    def clearance_m(self, max_distance_m: float = CLEARANCE_CAP_M) -> float:
-        """Closest robot surface (links and tool) to a human surface (hand sphere, forearm
-        capsule, whole-arm bodies), m, negative in penetration.
-
-        Queried up to ``max_distance_m`` (PyBullet skips farther links in its broadphase,
-        which keeps the query cheap); beyond it the cap itself is returned.
-        """
-        c = self.client
-        pts = pb.getClosestPoints(self.robot, self.hand, max_distance_m, physicsClientId=c)
-        best = min((pt[8] for pt in pts), default=max_distance_m)
-        for body in (self.forearm, *self._human_bodies):
-            if body is not None:
-                pts = pb.getClosestPoints(self.robot, body, max_distance_m, physicsClientId=c)
-                best = min(best, min((pt[8] for pt in pts), default=max_distance_m))
-        return best
 
     def tcp_from_bullet(self) -> np.ndarray:
         """tool0 origin from PyBullet's own forward kinematics (base frame), for checks."""

@@ -1,7 +1,7 @@
 """The output contract of a run or sweep directory, written atomically:
 
 - ``DIR/runs/<run_id>/trace.csv`` (and ``baseline_trace.csv`` for the tasks),
-  ``contacts.csv`` (one row per robot-human contact event, ``analysis/pfl.py``),
+  ``contacts.csv`` (one row per robot-human contact event, ``safety/pfl.py``),
   ``animation.gif`` with ``--render``, ``meta.json`` (effective config, seed, versions,
   commit, ``config_hash``, the summary row) and ``manifest.json`` (sizes and SHA-256 of
   the others) written last, all in a temporary folder renamed into place when complete
@@ -16,8 +16,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from cobotgear_cli.analysis.pfl import CONTACT_COLUMNS
 from cobotgear_cli.outputs import atomic_write_csv, git_commit, package_versions, write_json
+from cobotgear_cli.safety.pfl import CONTACT_COLUMNS
 from cobotgear_cli.study.atomic import staged_dir
 from cobotgear_cli.study.identity import code_sha256, input_files
 from cobotgear_cli.study.manifest import write_folder_manifest

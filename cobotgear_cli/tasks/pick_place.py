@@ -12,9 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from cobotgear_cli.config import ExperimentConfig, SceneObject
-from cobotgear_cli.sim.human import Segment, SegmentMotion
-from cobotgear_cli.sim.pose import DEFAULT_OFFSETS, BodyOffsets
-from cobotgear_cli.tasks.plan import Action, Attach, Carry, Release, TaskPlan
+from cobotgear_cli.tasks.plan import Action, Attach, Carry, Release, Segment, TaskPlan
 
 
 def _top(obj: SceneObject, half: float) -> np.ndarray:
@@ -45,9 +43,8 @@ def robot_plan(cfg: ExperimentConfig) -> TaskPlan:
     return TaskPlan(tuple(goals), tuple(actions))
 
 
-def human_plan(
-    cfg: ExperimentConfig, body_offsets: BodyOffsets = DEFAULT_OFFSETS
-) -> tuple[SegmentMotion, tuple[Carry, ...]]:
+def human_plan(cfg: ExperimentConfig) -> tuple[list[Segment], tuple[Carry, ...]]:
+    """The person's hand segments (from and back to ``human.rest``) and what they carry."""
     sc, hu = cfg.scene, cfg.human
     h = sc.object_half_size_m
     grip = np.array([0.0, 0.0, hu.radius_m + h])  # the hand centre sits above the object
@@ -69,4 +66,4 @@ def human_plan(
         t += sc.human_reach_s + sc.human_grasp_s
         pos = slot + grip
     segs.append(Segment(t, sc.human_reach_s, pos, np.array(hu.rest)))
-    return SegmentMotion(hu.rest, segs, hu.elbow_offset, body_offsets), tuple(carries)
+    return segs, tuple(carries)

@@ -1,11 +1,23 @@
 """A task as data: the TCP's goals in order, the action to take on reaching each, and what
-the person carries (pick and place). Built by ``tasks/goals.py``."""
+the person does and carries (pick and place). Built by ``tasks/goals.py`` and
+``tasks/pick_place.py``."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+
+
+@dataclass(frozen=True, slots=True)
+class Segment:
+    """One minimum-jerk move of the hand from ``p0`` to ``p1`` (base frame, m) starting at
+    ``t0_s`` for ``duration_s`` (the motion that plays it: ``sim/human.py``)."""
+
+    t0_s: float
+    duration_s: float
+    p0: np.ndarray
+    p1: np.ndarray
 
 
 @dataclass(frozen=True, slots=True)

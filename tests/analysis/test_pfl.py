@@ -4,16 +4,16 @@ import math
 
 import pytest
 
-from cobotgear_cli.analysis.pfl import (
+from cobotgear_cli.analysis.pfl import summarize_contacts
+from cobotgear_cli.controller.params import SsmParams
+from cobotgear_cli.safety.pfl import (
     REGION_LIMITS,
     contact_event,
     reduced_mass_kg,
     region_limits,
-    summarize_contacts,
     transferred_energy_j,
 )
-from cobotgear_cli.analysis.separation import protective_distance_m
-from cobotgear_cli.controller.params import SsmParams
+from cobotgear_cli.safety.separation import protective_distance_m
 
 
 def tap(speed_mps, robot_speed_mps=0.2, guiding=False, region="hand", robot_kg=10.0):

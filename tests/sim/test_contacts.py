@@ -78,8 +78,8 @@ def test_every_human_body_has_a_region_with_limits(none_in_path):
     """The world's body -> region map covers the hand and the forearm (when there is one),
     and every region it names has ISO/TS 15066 limits (a body added without one fails
     here, not mid-run)."""
-    from cobotgear_cli.analysis.pfl import REGION_LIMITS
     from cobotgear_cli.robot.model import ELBOW_UP_SEED_RAD
+    from cobotgear_cli.safety.pfl import REGION_LIMITS
     from cobotgear_cli.sim.setup import world_for
 
     spec, _ = none_in_path

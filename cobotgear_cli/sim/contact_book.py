@@ -1,0 +1,52 @@
+"""The episode's contact bookkeeping: when to query contacts every physics step (the last
+clearance sample within the margin), the robot-human and robot-scene contact counts, and
+the contact events and SSM time of ``sim/contacts.py``."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cobotgear_cli.sim.contacts import ContactMonitor
+from cobotgear_cli.sim.outcome import ContactCounts
+from cobotgear_cli.sim.world import World
+
+
+class ContactBook:
+    """Counts of one episode; ``check`` says whether contacts are queried every step."""
+
+    def __init__(self, monitor: ContactMonitor, margin_m: float):
+        self.monitor, self.margin_m = monitor, margin_m
+        self.check = True
+        self.steps = self.events = self.env_events = self.guiding_events = 0
+        self.in_contact = self.in_env = False
+
+    def sample(
+        self, world: World, t: float, tcp: np.ndarray, v_tcp: np.ndarray, clearance: float
+    ) -> bool:
+        """A trace sample at clearance ``clearance`` (m): whether the robot touches the
+        human now (queried only within the margin); the SSM time is updated."""
+        self.check = clearance < self.margin_m
+        contact = self.check and world.hand_in_contact()
+        self.monitor.ssm_sample(t, tcp, v_tcp, world.free_drive, clearance)
+        return contact
+
+    def after_step(self, t: float, step: int, free_drive: bool) -> None:
+        """After physics step ``step`` (ending at ``t``), while contacts are checked."""
+        touching = self.monitor.step(t, step, free_drive)
+        if touching:
+            self.steps += 1
+            if not self.in_contact:
+                if free_drive:  # the hand guiding the robot in free drive
+                    self.guiding_events += 1
+                else:
+                    self.events += 1
+        self.in_contact = touching
+
+    def scene_sample(self, touching: bool) -> None:
+        """A trace sample: whether a robot link touches the scene."""
+        if touching and not self.in_env:
+            self.env_events += 1
+        self.in_env = touching
+
+    def counts(self) -> ContactCounts:
+        return ContactCounts(self.steps, self.events, self.env_events, self.guiding_events)

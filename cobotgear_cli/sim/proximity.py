@@ -1,0 +1,68 @@
+"""The world's contact and clearance queries: the robot against the human's bodies (hand
+sphere, forearm capsule, whole-arm bodies) and against the scene. Mixed into ``World``
+(``sim/world.py``), whose bodies they read."""
+
+from __future__ import annotations
+
+from cobotgear_cli.sim.bullet import pb
+
+#: Clearances beyond this are reported as this value (m).
+CLEARANCE_CAP_M = 0.25
+
+
+class Proximity:
+    """Queries on a world's bodies (set by ``World``)."""
+
+    client: int
+    robot: int
+    hand: int | None
+    forearm: int | None
+    pedestal: int
+    scene_bodies: list[int]
+    _human_bodies: tuple[int, ...]
+    _link_names: dict[int, str]
+
+    def robot_link_names(self) -> dict[int, str]:
+        """The robot's PyBullet link indices (-1: the base) and their URDF link names."""
+        return dict(self._link_names)
+
+    def hand_in_contact(self) -> bool:
+        """True when any robot body (links and tool) touches a human body: the hand sphere,
+        the forearm capsule, or the whole-arm bodies."""
+        c = self.client
+        if pb.getContactPoints(self.robot, self.hand, physicsClientId=c):
+            return True
+        if self.forearm is not None and pb.getContactPoints(
+            self.robot, self.forearm, physicsClientId=c
+        ):
+            return True
+        return any(
+            pb.getContactPoints(self.robot, b, physicsClientId=c) for b in self._human_bodies
+        )
+
+    def scene_in_contact(self, ignore: set[int] | None = None) -> bool:
+        """True when a robot link touches a scene body other than those in ``ignore``."""
+        c = self.client
+        for body in self.scene_bodies:
+            if ignore and body in ignore:
+                continue
+            for pt in pb.getContactPoints(self.robot, body, physicsClientId=c):
+                if not (body == self.pedestal and pt[3] in (-1, 0)):  # base on its pedestal
+                    return True
+        return False
+
+    def clearance_m(self, max_distance_m: float = CLEARANCE_CAP_M) -> float:
+        """Closest robot surface (links and tool) to a human surface (hand sphere, forearm
+        capsule, whole-arm bodies), m, negative in penetration.
+
+        Queried up to ``max_distance_m`` (PyBullet skips farther links in its broadphase,
+        which keeps the query cheap); beyond it the cap itself is returned.
+        """
+        c = self.client
+        pts = pb.getClosestPoints(self.robot, self.hand, max_distance_m, physicsClientId=c)
+        best = min((pt[8] for pt in pts), default=max_distance_m)
+        for body in (self.forearm, *self._human_bodies):
+            if body is not None:
+                pts = pb.getClosestPoints(self.robot, body, max_distance_m, physicsClientId=c)
+                best = min(best, min((pt[8] for pt in pts), default=max_distance_m))
+        return best
