@@ -12,14 +12,12 @@ from cobotgear_cli.config.loading import (
     with_value,
     with_values,
 )
+from cobotgear_cli.config.motions import Placement, RandomReaches, Reach
 from cobotgear_cli.config.schema import (
     SWEEP_KEYS,
     ExperimentConfig,
     ExperimentMeta,
     HumanConfig,
-    Placement,
-    RandomReaches,
-    Reach,
     RobotConfig,
     SceneConfig,
     SceneObject,

@@ -1,6 +1,7 @@
 """Refusing ``--set`` items that change nothing: an empty table, or a key the chosen
 experiment does not read (``task.laps`` on point-to-point, ``human.reaches`` with a static
-hand, ``scene.*`` outside pick and place). A silently ignored override would let a user
+hand, ``scene.*`` outside pick and place). The human keys are those each motion kind
+declares it reads (``config/motions.py``). A silently ignored override would let a user
 believe they ran something they did not."""
 
 from __future__ import annotations
@@ -8,18 +9,23 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from typing import Any
 
+from cobotgear_cli.config.motions import MOTION_SECTIONS
 from cobotgear_cli.config.schema import ExperimentConfig
 from cobotgear_cli.errors import ConfigError
 
 Used = Callable[[ExperimentConfig], bool]
 
 
+def _motion_is(kind: str) -> Used:
+    return lambda c: c.human.motion == kind
+
+
 def _waypoint_task(c: ExperimentConfig) -> bool:
     return c.task.kind != "pick_and_place" and bool(c.task.waypoints)
 
 
-#: (dotted key or table prefix, is it read by this config?, what reads it)
-RULES: tuple[tuple[str, Used, str], ...] = (
+#: (dotted key or table prefix, is it read by this config?, what reads it) of the task
+TASK_RULES: tuple[tuple[str, Used, str], ...] = (
     ("task.laps", _waypoint_task, "only a task with task.waypoints has laps"),
     (
         "task.goal",
@@ -32,15 +38,17 @@ RULES: tuple[tuple[str, Used, str], ...] = (
         "pick and place takes its goals from the scene",
     ),
     ("scene", lambda c: c.task.kind == "pick_and_place", "only pick and place has a scene"),
-    ("human.reaches", lambda c: c.human.motion == "reaches", "read with human.motion = 'reaches'"),
-    ("human.random", lambda c: c.human.motion == "random", "read with human.motion = 'random'"),
-    ("human.replay_csv", lambda c: c.human.motion == "replay", "read with human.motion = 'replay'"),
-    (
-        "human.replay_max_mb",
-        lambda c: c.human.motion == "replay",
-        "read with human.motion = 'replay'",
-    ),
 )
+
+
+def rules() -> tuple[tuple[str, Used, str], ...]:
+    """The task's rules, then those of every key a motion kind declares it reads."""
+    motion = tuple(
+        (key, _motion_is(kind), f"read with human.motion = '{kind}'")
+        for kind, section in MOTION_SECTIONS.items()
+        for key in section.reads
+    )
+    return TASK_RULES + motion
 
 
 def leaf_keys(key: str, value: Any) -> Iterator[str]:
@@ -62,7 +70,7 @@ def _matches(key: str, prefix: str) -> bool:
 def check_used(config: ExperimentConfig, keys: list[str]) -> None:
     """ConfigError naming the first key of ``keys`` that ``config`` does not read."""
     for key in keys:
-        for prefix, used, why in RULES:
+        for prefix, used, why in rules():
             if _matches(key, prefix) and not used(config):
                 raise ConfigError(
                     f"--set {key}: the {config.experiment.name} experiment does not use it "

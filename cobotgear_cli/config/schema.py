@@ -1,6 +1,7 @@
 """The experiment schema: every key of an experiment TOML, as frozen pydantic models that
 forbid unknown keys. Units are in the names or the field descriptions; positions are in
-UR's base frame (m). Loading and overrides: ``config/loading.py``.
+UR's base frame (m). ``[human]`` is ``config/human.py``'s, its motion kinds
+``config/motions.py``'s. Loading and overrides: ``config/loading.py``.
 """
 
 from __future__ import annotations
@@ -11,14 +12,9 @@ import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from cobotgear_cli.config.faults import FaultsConfig
-from cobotgear_cli.config.human_body import (
-    BODY_POINTS,
-    MocapConfig,
-    WholeArmConfig,
-    trackable_points,
-)
+from cobotgear_cli.config.human import HumanConfig
 from cobotgear_cli.config.tracker import TrackerConfig
-from cobotgear_cli.config.vectors import Vec3, finite_vec, hand_vec
+from cobotgear_cli.config.vectors import Vec3, finite_vec
 from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.controller.registry import check_name
 
@@ -142,133 +138,6 @@ class SimConfig(_Model):
     @property
     def steps_per_trace(self) -> int:
         return max(1, round(self.trace_period_s * self.physics_hz))
-
-
-class Placement(_Model):
-    """A named hand placement (centre, base frame, m); ``start`` and ``goal`` (m), when
-    given, replace the task's for this placement (the geometry suite's cases)."""
-
-    name: str = Field(pattern=r"^[A-Za-z0-9_\-]+$")
-    position: Vec3
-    figure: str = ""
-    start: Vec3 | None = None
-    goal: Vec3 | None = None
-
-    _v = field_validator("position")(hand_vec)
-
-    @field_validator("start", "goal")
-    @classmethod
-    def _finite(cls, v: Vec3 | None) -> Vec3 | None:
-        return None if v is None else finite_vec(v)
-
-
-class Reach(_Model):
-    """One scripted reach: from rest to ``target`` in ``duration_s``, dwell, and back."""
-
-    start_s: float = Field(ge=0.0, le=3600.0)
-    target: Vec3
-    duration_s: float = Field(gt=0.05, le=30.0)
-    dwell_s: float = Field(0.0, ge=0.0, le=600.0)
-
-    _v = field_validator("target")(hand_vec)
-
-
-class RandomReaches(_Model):
-    """Reaches to uniform targets in a box, Poisson-spaced in time (from the run seed)."""
-
-    box_min: Vec3 = (-0.3, 0.6, 0.5)
-    box_max: Vec3 = (0.3, 0.9, 0.8)
-    mean_interval_s: float = Field(3.0, gt=0.0, le=600.0)
-    duration_min_s: float = Field(0.6, gt=0.05, le=30.0)
-    duration_max_s: float = Field(1.2, gt=0.05, le=30.0)
-    dwell_min_s: float = Field(0.5, ge=0.0, le=600.0)
-    dwell_max_s: float = Field(2.0, ge=0.0, le=600.0)
-    horizon_s: float = Field(120.0, gt=0.0, le=3600.0)
-
-    _v = field_validator("box_min", "box_max")(hand_vec)
-
-
-class HumanConfig(_Model):
-    """The human: a hand sphere and a forearm capsule (``body = "whole_arm"`` adds the
-    upper arm, head and torso), how it moves, and which of its points are tracked."""
-
-    radius_m: float = Field(0.04, gt=0.0, le=0.3)
-    position: Vec3 | None = Field(None, description="a single placement, scenario 'custom'")
-    placements: tuple[Placement, ...] = ()
-    motion: str = Field("static", pattern="^(static|reaches|random|replay|task|mocap)$")
-    body: str = Field("hand_forearm", pattern="^(" + "|".join(BODY_POINTS) + ")$")
-    tracked_points: tuple[str, ...] = Field(
-        ("hand",), description="points with a tracker each; the paper tracks the hand only"
-    )
-    whole_arm: WholeArmConfig = WholeArmConfig()
-    mocap: MocapConfig = MocapConfig()
-    rest: Vec3 = Field((0.0, 1.25, 0.6), description="hand position between reaches, m")
-    reaches: tuple[Reach, ...] = ()
-    random: RandomReaches = RandomReaches()
-    replay_csv: str | None = None
-    replay_max_mb: float = Field(
-        50.0, gt=0.0, le=10000.0, description="size limit of the replay file, MB"
-    )
-    max_speed_mps: float = Field(1.6, gt=0.0, le=10.0, description="peak hand speed allowed")
-    forearm: bool = True
-    forearm_radius_m: float = Field(0.035, gt=0.0, le=0.3)
-    elbow_offset: Vec3 = Field((0.0, 0.25, -0.1), description="elbow minus hand, m")
-    push_stiffness_npm: float = Field(
-        400.0, ge=0.0, le=1e5, description="free-drive push spring, N/m (sim/push.py)"
-    )
-    push_range_m: float = Field(
-        0.08, ge=0.0, le=1.0, description="the push acts while hand centre to TCP < this, m"
-    )
-    push_max_n: float = Field(40.0, ge=0.0, le=1000.0, description="push force cap, N")
-
-    @field_validator("position", "rest")
-    @classmethod
-    def _in_workspace(cls, v: Vec3 | None) -> Vec3 | None:
-        return None if v is None else hand_vec(v)
-
-    @model_validator(mode="after")
-    def _some(self) -> HumanConfig:
-        if self.position is not None and self.motion != "static":
-            # the summary would report a hand never simulated
-            raise ValueError(
-                f"human.position is ignored by human.motion = '{self.motion}' (only "
-                "'static' places the hand there); drop human.position or set "
-                "human.motion = 'static'"
-            )
-        if self.motion == "static" and self.position is None and not self.placements:
-            raise ValueError("give human.position or at least one [[human.placements]]")
-        if self.motion == "reaches" and not self.reaches:
-            raise ValueError("human.motion = 'reaches' needs [[human.reaches]]")
-        if self.motion == "replay" and not self.replay_csv:
-            raise ValueError("human.motion = 'replay' needs human.replay_csv")
-        names = [p.name for p in self.placements]
-        if len(set(names)) != len(names):
-            raise ValueError("human.placements names must be unique")
-        self._check_tracked()
-        return self
-
-    def _check_tracked(self) -> None:
-        valid = trackable_points(self.body, self.forearm)
-        for p in self.tracked_points:
-            if p not in valid:
-                raise ValueError(
-                    f"human.tracked_points: {p!r} has no body on human.body = {self.body!r}"
-                    f"{'' if self.forearm else ' without the forearm'} "
-                    f"(valid: {', '.join(valid)})"
-                )
-        if len(set(self.tracked_points)) != len(self.tracked_points):
-            raise ValueError("human.tracked_points: a point is listed twice")
-        if "hand" not in self.tracked_points:
-            raise ValueError(
-                "human.tracked_points must include 'hand' (the controllers' TCP law reads it)"
-            )
-
-    def scenarios(self) -> tuple[Placement, ...]:
-        if self.position is not None:
-            return (Placement(name="custom", position=self.position),)
-        if self.placements:
-            return self.placements
-        return (Placement(name=self.motion, position=self.rest),)
 
 
 class SweepSpec(_Model):

@@ -25,6 +25,7 @@ from typing import Protocol
 
 import numpy as np
 
+from cobotgear_cli.config.motions import RandomReaches
 from cobotgear_cli.sim.pose import DEFAULT_OFFSETS, BodyOffsets, HumanPose
 from cobotgear_cli.tasks.plan import Carry, Segment
 
@@ -175,29 +176,21 @@ def reach_segments(rest: Vec3, reaches: list[tuple[float, Vec3, float, float]]) 
 
 
 def random_reaches(
-    seed: int,
-    rest: Vec3,
-    box_min: Vec3,
-    box_max: Vec3,
-    horizon_s: float,
-    mean_interval_s: float,
-    duration_s: tuple[float, float],
-    dwell_s: tuple[float, float],
-    max_speed_mps: float = math.inf,
+    seed: int, rest: Vec3, box: RandomReaches, max_speed_mps: float = math.inf
 ) -> list[tuple[float, Vec3, float, float]]:
     """Reaches to uniform targets in a box, Poisson-spaced in time, from ``seed``; a reach
     is slowed down when its minimum-jerk peak speed would exceed ``max_speed_mps``."""
     rng = np.random.default_rng(seed)
     out: list[tuple[float, Vec3, float, float]] = []
-    t = float(rng.exponential(mean_interval_s))
-    while t < horizon_s:
-        target = tuple(float(v) for v in rng.uniform(box_min, box_max))
-        dur = float(rng.uniform(*duration_s))
+    t = float(rng.exponential(box.mean_interval_s))
+    while t < box.horizon_s:
+        target = tuple(float(v) for v in rng.uniform(box.box_min, box.box_max))
+        dur = float(rng.uniform(box.duration_min_s, box.duration_max_s))
         dist = float(np.linalg.norm(np.subtract(target, rest)))
         dur = max(dur, 1.875 * dist / max_speed_mps)
-        dwell = float(rng.uniform(*dwell_s))
+        dwell = float(rng.uniform(box.dwell_min_s, box.dwell_max_s))
         out.append((t, target, dur, dwell))  # type: ignore[arg-type]
-        t += 2.0 * dur + dwell + float(rng.exponential(mean_interval_s))
+        t += 2.0 * dur + dwell + float(rng.exponential(box.mean_interval_s))
     return out
 
 

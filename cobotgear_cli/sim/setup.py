@@ -5,7 +5,6 @@ the tracker the controller sees it through."""
 from __future__ import annotations
 
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 
@@ -13,21 +12,13 @@ from cobotgear_cli.config import ExperimentConfig, HumanConfig, Placement
 from cobotgear_cli.errors import ConfigError, UnreachableError
 from cobotgear_cli.robot.model import UR10Model
 from cobotgear_cli.sim.faults import FaultyTracker
-from cobotgear_cli.sim.human import (
-    HandMotion,
-    SegmentMotion,
-    StaticHand,
-    random_reaches,
-    reach_segments,
-)
+from cobotgear_cli.sim.human import HandMotion
 from cobotgear_cli.sim.human_placement import place_human
-from cobotgear_cli.sim.mocap import MocapMotion
+from cobotgear_cli.sim.motions import MOTIONS, MotionContext
 from cobotgear_cli.sim.pose import BodyOffsets
-from cobotgear_cli.sim.replay import load_replay
 from cobotgear_cli.sim.tracker import Tracker, make_tracker
 from cobotgear_cli.sim.world import World, WorldSpec
 from cobotgear_cli.tasks.goals import GOALS_KEY, task_plan
-from cobotgear_cli.tasks.pick_place import human_plan
 
 #: Where the hand is parked for runs without the human (base frame, m): far behind the robot.
 FAR_AWAY_IN_BASE = (0.0, -3.0, 0.5)
@@ -95,46 +86,10 @@ def body_offsets(h: HumanConfig) -> BodyOffsets:
 
 
 def human_motion(cfg: ExperimentConfig, scenario: Placement, seed: int) -> HandMotion:
-    """The configured motion source (static placements use the scenario's position)."""
-    h = cfg.human
-    offsets = body_offsets(h)
-    if h.motion == "task":
-        segments, carries = human_plan(cfg)
-        return SegmentMotion(h.rest, segments, h.elbow_offset, offsets, carries)
-    if h.motion == "static":
-        return StaticHand(scenario.position, h.elbow_offset, offsets)
-    if h.motion == "replay":
-        return load_replay(
-            Path(h.replay_csv or ""), h.elbow_offset, offsets, max_mb=h.replay_max_mb
-        )
-    if h.motion == "mocap":
-        return MocapMotion(h.mocap, -cfg.robot.pedestal_height_m)
-    if h.motion == "reaches":
-        reaches = [(r.start_s, r.target, r.duration_s, r.dwell_s) for r in h.reaches]
-    else:
-        r = h.random
-        reaches = random_reaches(
-            seed,
-            h.rest,
-            r.box_min,
-            r.box_max,
-            r.horizon_s,
-            r.mean_interval_s,
-            (r.duration_min_s, r.duration_max_s),
-            (r.dwell_min_s, r.dwell_max_s),
-            h.max_speed_mps,
-        )
-    try:
-        motion = SegmentMotion(h.rest, reach_segments(h.rest, reaches), h.elbow_offset, offsets)
-    except ValueError as exc:
-        raise ConfigError(f"human.reaches: {exc}") from None
-    peak = motion.peak_speed()
-    if peak > h.max_speed_mps + 1e-9:
-        raise ConfigError(
-            f"human.{h.motion}: peak hand speed {peak:.2f} m/s exceeds human.max_speed_mps "
-            f"= {h.max_speed_mps} (minimum-jerk peak is 1.875 D/T)"
-        )
-    return motion
+    """The configured motion (``human.motion``), built by its kind's module of
+    ``sim/motions/`` from its section (static placements use the scenario's position)."""
+    context = MotionContext(cfg, scenario, seed, body_offsets(cfg.human))
+    return MOTIONS[cfg.human.motion](cfg.human.section, context)
 
 
 def contact_margin_m(cfg: ExperimentConfig, hand: HandMotion) -> float:
@@ -167,7 +122,7 @@ def check_goal_clear(
     """Refuse a static hand that overlaps the robot at the goal pose of a point-to-point
     task (IK of ``task.goal`` seeded from ``q0``, the branch the controller follows): no
     controller could reach that goal without touching the hand."""
-    if cfg.task.kind != "point_to_point" or cfg.human.motion != "static":
+    if cfg.task.kind != "point_to_point" or not hand.is_static:
         return
     model = robot_model(tuple(cfg.robot.tool_offset))
     goal = np.array(cfg.task.goal)
@@ -188,7 +143,7 @@ def _check_clear(
     place_human(w, q, hand, h)
     clearance = w.clearance_m()
     if clearance <= 0.0:
-        if h.motion != "static":
+        if not hand.is_static:
             key = f"human.{h.motion} (the hand at t = 0)"
         elif scenario.name == "custom":
             key = "human.position"

@@ -66,10 +66,8 @@ def code_sha256() -> str:
 
 def input_files(cfg: ExperimentConfig) -> dict[str, str]:
     """The input files the run reads, by config key: their SHA-256."""
-    h = cfg.human
-    if h.motion == "replay" and h.replay_csv:
-        return {"human.replay_csv": file_sha256(Path(h.replay_csv))}
-    return {}
+    files = cfg.human.section.input_files()
+    return {key: file_sha256(Path(path)) for key, path in files.items()}
 
 
 def run_identity(cfg: ExperimentConfig, seed: int, scenario: Placement) -> dict[str, Any]:

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from cobotgear_cli.config import load_config
+from cobotgear_cli.config import RandomReaches, load_config
 from cobotgear_cli.errors import ConfigError, InputFileError
 from cobotgear_cli.sim.human import (
     SegmentMotion,
@@ -58,7 +58,8 @@ def test_too_fast_reach_is_refused():
 
 
 def test_random_reaches_reproducible_from_seed():
-    args = ((0.0, 1.3, 0.6), (-0.3, 0.6, 0.5), (0.3, 0.9, 0.8), 60.0, 3.0, (0.6, 1.2), (0.5, 2.0))
+    box = RandomReaches(box_min=(-0.3, 0.6, 0.5), box_max=(0.3, 0.9, 0.8), horizon_s=60.0)
+    args = ((0.0, 1.3, 0.6), box)
     a, b, c = random_reaches(1, *args), random_reaches(1, *args), random_reaches(2, *args)
     assert a == b and a != c and len(a) > 3
     for _start, target, dur, dwell in a:

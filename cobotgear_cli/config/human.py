@@ -1,0 +1,119 @@
+"""``[human]``: the human's bodies, how it moves (``motion``, a kind of
+``config/motions.py`` whose keys stay flat here) and which of its points are tracked."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from cobotgear_cli.config.human_body import (
+    BODY_POINTS,
+    MocapConfig,
+    WholeArmConfig,
+    trackable_points,
+)
+from cobotgear_cli.config.motions import (
+    MOTION_SECTIONS,
+    MotionSection,
+    Placement,
+    RandomReaches,
+    Reach,
+    kinds_reading,
+    motion_section,
+)
+from cobotgear_cli.config.vectors import Vec3, hand_vec
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class HumanConfig(_Model):
+    """The human: a hand sphere and a forearm capsule (``body = "whole_arm"`` adds the
+    upper arm, head and torso), how it moves, and which of its points are tracked."""
+
+    radius_m: float = Field(0.04, gt=0.0, le=0.3)
+    position: Vec3 | None = Field(None, description="a single placement, scenario 'custom'")
+    placements: tuple[Placement, ...] = ()
+    motion: str = Field("static", description="the motion kind (config/motions.py)")
+    body: str = Field("hand_forearm", pattern="^(" + "|".join(BODY_POINTS) + ")$")
+    tracked_points: tuple[str, ...] = Field(
+        ("hand",), description="points with a tracker each; the paper tracks the hand only"
+    )
+    whole_arm: WholeArmConfig = WholeArmConfig()
+    mocap: MocapConfig = MocapConfig()
+    rest: Vec3 = Field((0.0, 1.25, 0.6), description="hand position between reaches, m")
+    reaches: tuple[Reach, ...] = ()
+    random: RandomReaches = RandomReaches()
+    replay_csv: str | None = None
+    replay_max_mb: float = Field(
+        50.0, gt=0.0, le=10000.0, description="size limit of the replay file, MB"
+    )
+    max_speed_mps: float = Field(1.6, gt=0.0, le=10.0, description="peak hand speed allowed")
+    forearm: bool = True
+    forearm_radius_m: float = Field(0.035, gt=0.0, le=0.3)
+    elbow_offset: Vec3 = Field((0.0, 0.25, -0.1), description="elbow minus hand, m")
+    push_stiffness_npm: float = Field(
+        400.0, ge=0.0, le=1e5, description="free-drive push spring, N/m (sim/push.py)"
+    )
+    push_range_m: float = Field(
+        0.08, ge=0.0, le=1.0, description="the push acts while hand centre to TCP < this, m"
+    )
+    push_max_n: float = Field(40.0, ge=0.0, le=1000.0, description="push force cap, N")
+
+    @field_validator("motion")
+    @classmethod
+    def _known_motion(cls, v: str) -> str:
+        if v not in MOTION_SECTIONS:
+            raise ValueError(f"unknown motion {v!r} (valid: {', '.join(MOTION_SECTIONS)})")
+        return v
+
+    @field_validator("position", "rest")
+    @classmethod
+    def _in_workspace(cls, v: Vec3 | None) -> Vec3 | None:
+        return None if v is None else hand_vec(v)
+
+    @model_validator(mode="after")
+    def _some(self) -> HumanConfig:
+        placing = kinds_reading("position")
+        if self.position is not None and self.motion not in placing:
+            # the summary would report a hand never simulated
+            only = ", ".join(f"'{k}'" for k in placing)
+            raise ValueError(
+                f"human.position is ignored by human.motion = '{self.motion}' (only "
+                f"{only} places the hand there); drop human.position or set "
+                f"human.motion = {only}"
+            )
+        self.section  # noqa: B018 - the kind's own checks (its required keys)
+        names = [p.name for p in self.placements]
+        if len(set(names)) != len(names):
+            raise ValueError("human.placements names must be unique")
+        self._check_tracked()
+        return self
+
+    def _check_tracked(self) -> None:
+        valid = trackable_points(self.body, self.forearm)
+        for p in self.tracked_points:
+            if p not in valid:
+                raise ValueError(
+                    f"human.tracked_points: {p!r} has no body on human.body = {self.body!r}"
+                    f"{'' if self.forearm else ' without the forearm'} "
+                    f"(valid: {', '.join(valid)})"
+                )
+        if len(set(self.tracked_points)) != len(self.tracked_points):
+            raise ValueError("human.tracked_points: a point is listed twice")
+        if "hand" not in self.tracked_points:
+            raise ValueError(
+                "human.tracked_points must include 'hand' (the controllers' TCP law reads it)"
+            )
+
+    @property
+    def section(self) -> MotionSection:
+        """The keys the selected motion kind reads (``config/motions.py``)."""
+        return motion_section(self.motion, self)
+
+    def scenarios(self) -> tuple[Placement, ...]:
+        if self.position is not None:
+            return (Placement(name="custom", position=self.position),)
+        if self.placements:
+            return self.placements
+        return (Placement(name=self.motion, position=self.rest),)
