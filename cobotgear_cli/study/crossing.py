@@ -31,8 +31,11 @@ import numpy as np
 
 from cobotgear_cli.config import load_config
 from cobotgear_cli.config.human_body import MocapConfig, MocapPlacement
-from cobotgear_cli.sim.intercept import ROBOT_POINTS, NominalPath, PlannedReach, plan_reach
+from cobotgear_cli.sim.intercept import ROBOT_POINTS, NominalPath
 from cobotgear_cli.sim.mocap import MocapMotion
+from cobotgear_cli.sim.motions.base import choice, rounded
+from cobotgear_cli.sim.motions.intercept import draw_reaches
+from cobotgear_cli.sim.motions.walk_past import draw_walk
 from cobotgear_cli.sim.pose import POSE_POINTS
 
 #: Episode kinds and their shares per task (each sums to 1).
@@ -55,28 +58,9 @@ MIX: dict[str, tuple[tuple[str, float], ...]] = {
 }
 #: Clips of the ``mocap`` kind: the standing ones (no floor work, no flips).
 MOCAP_CLIPS = ("punch", "kick", "dance_a", "dance_b", "spin", "spinkick", "jump")
-#: The DeepMimic walk's speed at speed scale 1: 1.24 m per 1.27 s cycle (measured from the
-#: clip's root displacement, docs/trackers.md).
-WALK_SPEED_MPS = 0.976
-#: Aim points of the intercept reaches and their shares.
-INTERCEPT_POINTS = (("tcp", 0.60), ("wrist", 0.25), ("forearm", 0.15))
 #: A mocap placement is drawn again while a point of the clip's first pose is closer than
 #: this to the robot's TCP, wrist or forearm at the start, m.
 MOCAP_START_CLEAR_M = 0.35
-#: ISO 13855 approach speeds (m/s): 1.6 (walking), 2.0 (arm within 500 mm).
-ISO_13855_SPEEDS = (1.6, 2.0)
-#: Reaches per intercept, handover or worst-case episode: 1 to this many (uniform), so that
-#: an episode's contact is not a near-certainty for every controller.
-MAX_REACHES = 3
-#: Longest hand travel from the rest position, m: a step in and a full arm (the scripted
-#: body follows the hand, docs/interpretation.md W3); farther targets are skipped.
-MAX_REACH_M = 1.1
-#: Peak speed of the ordinary reaches, m/s (ISO 13855's walking speed, the config default).
-REACH_SPEED_MPS = 1.6
-
-
-def _r(x: float, digits: int) -> float:
-    return float(f"{x:.{digits}f}")
 
 
 @lru_cache(maxsize=4)
@@ -87,61 +71,6 @@ def _rest(task: str) -> tuple[float, float, float]:
 @lru_cache(maxsize=4)
 def _floor_z(task: str) -> float:
     return -load_config(task).robot.pedestal_height_m
-
-
-def _choice(rng: np.random.Generator, table: tuple[tuple[str, float], ...]) -> str:
-    names = [n for n, _ in table]
-    return names[int(rng.choice(len(names), p=[w for _, w in table]))]
-
-
-def _reaches(
-    kind: str, rng: np.random.Generator, path: NominalPath, rest: np.ndarray
-) -> tuple[list[PlannedReach], float]:
-    """The reaches of an intercept, handover or worst-case episode, and their peak speed."""
-    speed = float(rng.choice(ISO_13855_SPEEDS)) if kind == "worst_case" else REACH_SPEED_MPS
-    out: list[PlannedReach] = []
-    count = int(rng.integers(1, MAX_REACHES + 1))
-    cursor = float(rng.uniform(0.5, 6.0))
-    while len(out) < count:
-        if kind == "handover":
-            t_pass = cursor + float(rng.uniform(1.5, 4.0))
-            early = float(rng.uniform(0.5, 2.0))
-            dur = float(rng.uniform(1.0, 1.6))
-            dwell = early + float(rng.uniform(1.0, 3.0))
-            r = plan_reach(path, "tcp", rest, cursor, t_pass - early, dur, dwell, speed)
-        elif kind == "intercept":
-            point = _choice(rng, INTERCEPT_POINTS)
-            lead = float(rng.uniform(0.3, 1.0))
-            dwell = float(rng.uniform(0.2, 0.8))
-            r = plan_reach(path, point, rest, cursor, cursor + lead, lead, dwell, speed)
-        else:  # worst case: as fast as the approach speed allows
-            point = "tcp" if rng.uniform() < 0.6 else "wrist"
-            dwell = float(rng.uniform(0.2, 0.8))
-            r = plan_reach(path, point, rest, cursor, cursor + 0.06, 0.06, dwell, speed)
-        if r.arrive_s > path.end_s:
-            break
-        if float(np.linalg.norm(np.subtract(r.target, rest))) > MAX_REACH_M:
-            cursor += 0.5  # out of the person's reach from where they stand: a bit later
-            continue
-        out.append(r)
-        cursor = r.end_s + float(rng.uniform(1.0, 6.0))
-    return out, speed
-
-
-def _walk(rng: np.random.Generator, path: NominalPath) -> list[tuple[str, Any]]:
-    scale = _r(rng.uniform(0.8, 1.3), 3)
-    t_cross = float(rng.uniform(1.5, max(2.0, path.end_s - 1.0)))
-    direction = 1.0 if rng.uniform() < 0.5 else -1.0
-    tcp = path.at("tcp", t_cross)
-    y_line = tcp[1] + float(rng.uniform(-0.05, 0.25))
-    x0 = tcp[0] - direction * scale * WALK_SPEED_MPS * t_cross
-    return [
-        ("human.motion", "mocap"),
-        ("human.mocap.clip", "walk"),
-        ("human.mocap.speed_scale", scale),
-        ("human.mocap.placement.position", [_r(x0, 4), _r(y_line, 4)]),
-        ("human.mocap.placement.facing_deg", 0.0 if direction > 0 else 180.0),
-    ]
 
 
 def first_pose_clear(
@@ -162,9 +91,9 @@ def first_pose_clear(
 def _mocap(rng: np.random.Generator, task: str, path: NominalPath) -> list[tuple[str, Any]]:
     for _ in range(100):
         clip = MOCAP_CLIPS[int(rng.integers(len(MOCAP_CLIPS)))]
-        scale = _r(rng.uniform(0.5, 1.0), 3)
-        xy = [_r(rng.uniform(-0.4, 0.4), 4), _r(rng.uniform(1.1, 1.5), 4)]
-        facing = _r(-90.0 + rng.uniform(-45.0, 45.0), 3)
+        scale = rounded(rng.uniform(0.5, 1.0), 3)
+        xy = [rounded(rng.uniform(-0.4, 0.4), 4), rounded(rng.uniform(1.1, 1.5), 4)]
+        facing = rounded(-90.0 + rng.uniform(-45.0, 45.0), 3)
         if first_pose_clear(clip, xy, facing, task, path):
             break
     return [
@@ -181,17 +110,17 @@ def crossing_values(
 ) -> tuple[tuple[tuple[str, Any], ...], bool, str]:
     """One episode of the ``crossing`` distribution: (overrides, worst case?, kind)."""
     rng = np.random.default_rng(seed)
-    kind = _choice(rng, MIX[task])
+    kind = choice(rng, MIX[task])
     values: list[tuple[str, Any]] = [
-        ("tracker.htc_vive.noise_sd_xy_m", _r(rng.uniform(0.0005, 0.003), 6)),
-        ("tracker.htc_vive.glitch_rate_per_s", _r(rng.uniform(0.0, 0.2), 4)),
-        ("tracker.antilatency.occlusion_rate_per_s", _r(rng.uniform(0.0, 0.2), 4)),
+        ("tracker.htc_vive.noise_sd_xy_m", rounded(rng.uniform(0.0005, 0.003), 6)),
+        ("tracker.htc_vive.glitch_rate_per_s", rounded(rng.uniform(0.0, 0.2), 4)),
+        ("tracker.antilatency.occlusion_rate_per_s", rounded(rng.uniform(0.0, 0.2), 4)),
         ("human.body", "whole_arm"),
     ]
     if kind in ("intercept", "handover", "worst_case"):
         base = _rest(task)
-        rest = np.array([_r(base[0] + rng.uniform(-0.3, 0.3), 4), base[1], base[2]])
-        reaches, speed = _reaches(kind, rng, path, rest)
+        rest = np.array([rounded(base[0] + rng.uniform(-0.3, 0.3), 4), base[1], base[2]])
+        reaches, speed = draw_reaches(kind, rng, path, rest)
         values += [("human.rest", [float(v) for v in rest]), ("human.max_speed_mps", speed)]
         if reaches:
             values += [
@@ -201,13 +130,13 @@ def crossing_values(
         else:  # pragma: no cover - a task shorter than one reach
             values += [("human.motion", "static"), ("human.position", list(rest))]
     elif kind == "walk_past":
-        values += _walk(rng, path)
+        values += draw_walk(rng, path)
     elif kind == "mocap":
         values += _mocap(rng, task, path)
     else:  # the person's own pick-and-place task
         values += [
-            ("scene.human_start_s", _r(rng.uniform(2.0, 14.0), 3)),
-            ("scene.human_reach_s", _r(rng.uniform(0.5, 1.5), 3)),
-            ("scene.human_grasp_s", _r(rng.uniform(0.5, 4.0), 3)),
+            ("scene.human_start_s", rounded(rng.uniform(2.0, 14.0), 3)),
+            ("scene.human_reach_s", rounded(rng.uniform(0.5, 1.5), 3)),
+            ("scene.human_grasp_s", rounded(rng.uniform(0.5, 4.0), 3)),
         ]
     return tuple(values), kind == "worst_case", kind

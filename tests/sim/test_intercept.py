@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from cobotgear_cli.sim.human import SegmentMotion, reach_segments
-from cobotgear_cli.sim.intercept import NominalPath, min_duration_s, plan_reach
+from cobotgear_cli.sim.intercept import NominalPath
+from cobotgear_cli.sim.motions.intercept import min_duration_s, plan_reach
 
 REST = np.array([0.0, 1.35, 0.55])
 
@@ -25,7 +26,9 @@ def _hand(reach):
 @pytest.mark.parametrize("lead", [0.3, 0.6, 1.0])
 def test_reach_arrives_at_the_points_nominal_position(point, lead):
     path = _line_path()
-    r = plan_reach(path, point, REST, 2.0, 2.0 + lead, lead, 0.5, 1.6)
+    r = plan_reach(
+        path, point, REST, (2.0, 2.0 + lead), duration_s=lead, dwell_s=0.5, max_speed_mps=1.6
+    )
     hand = _hand(r)
     assert r.start_s >= 2.0
     gap = np.linalg.norm(hand.position_at(r.arrive_s) - path.at(point, r.arrive_s))
@@ -41,7 +44,9 @@ def test_reach_arrives_at_the_points_nominal_position(point, lead):
 
 def test_a_reach_that_would_start_too_early_is_moved_later():
     path = _line_path()
-    r = plan_reach(path, "tcp", REST, 5.0, 5.1, 0.1, 0.0, 1.6)  # far too fast as asked
+    r = plan_reach(
+        path, "tcp", REST, (5.0, 5.1), duration_s=0.1, dwell_s=0.0, max_speed_mps=1.6
+    )  # too fast
     assert r.start_s >= 5.0
     assert r.duration_s >= min_duration_s(REST, np.array(r.target), 1.6) - 1e-9
     gap = np.linalg.norm(_hand(r).position_at(r.arrive_s) - path.at("tcp", r.arrive_s))

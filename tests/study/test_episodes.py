@@ -11,6 +11,7 @@ import pytest
 from cobotgear_cli.config import load_config
 from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.sim.intercept import ROBOT_POINTS
+from cobotgear_cli.sim.motions.intercept import MAX_REACH_M, MAX_REACHES
 from cobotgear_cli.sim.setup import (
     check_start_clear,
     human_motion,
@@ -18,8 +19,6 @@ from cobotgear_cli.sim.setup import (
     start_configuration,
 )
 from cobotgear_cli.study.crossing import (
-    MAX_REACH_M,
-    MAX_REACHES,
     MIX,
     MOCAP_CLIPS,
     crossing_values,

@@ -10,6 +10,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from cobotgear_cli.config import ExperimentConfig, Placement
 from cobotgear_cli.sim.human import HandMotion
 from cobotgear_cli.sim.pose import BodyOffsets
@@ -28,3 +30,14 @@ class MotionContext:
 
 #: ``build(section, context)`` of one motion kind.
 Build = Callable[[Any, MotionContext], HandMotion]
+
+
+def rounded(x: float, digits: int) -> float:
+    """``x`` to ``digits`` decimals, as the overrides of a drawn episode carry it."""
+    return float(f"{x:.{digits}f}")
+
+
+def choice(rng: np.random.Generator, table: tuple[tuple[str, float], ...]) -> str:
+    """One name of ``table`` ((name, share), ...) drawn by its shares."""
+    names = [n for n, _ in table]
+    return names[int(rng.choice(len(names), p=[w for _, w in table]))]
