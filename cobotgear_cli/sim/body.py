@@ -1,5 +1,5 @@
 """The whole-arm human's bodies beyond the hand sphere and the forearm capsule (those two
-are the world's own, ``World.move_hand``/``move_forearm``): an upper-arm capsule from the
+are made and moved by ``sim/human_bodies.py``): an upper-arm capsule from the
 shoulder to the elbow, a head sphere, and a torso capsule from chest to pelvis, all static
 collision bodies placed from a ``HumanPose`` every physics step. Sizes: ``[human.whole_arm]``
 (sources in docs/trackers.md).
@@ -67,12 +67,12 @@ class ExtraBodies:
             for region, (r, n) in sizes.items()
         }
         self._at: bytes | None = None
-        world.set_extra_human_bodies(self.bodies)
+        world.human.set_extra(self.bodies)
         self.place(pose)
 
     def place(self, pose: HumanPose) -> None:
         """Move the bodies to ``pose``; a no-op when it has not changed (keeps PyBullet's
-        contact caches, as ``World.move_hand`` does)."""
+        contact caches, as ``HumanBodies.move_hand`` does)."""
         key = b"".join(p.tobytes() for p in (pose.shoulder, pose.elbow, pose.head, pose.pelvis))
         if key == self._at:
             return
@@ -95,7 +95,7 @@ class ExtraBodies:
         for body in self.bodies.values():
             pb.removeBody(body, physicsClientId=self.world.client)
         self.bodies = {}
-        self.world.set_extra_human_bodies({})
+        self.world.human.set_extra({})
 
 
 def extra_bodies_for(world: World, h: HumanConfig, pose: HumanPose) -> ExtraBodies | None:
@@ -104,5 +104,5 @@ def extra_bodies_for(world: World, h: HumanConfig, pose: HumanPose) -> ExtraBodi
     if h.body != "whole_arm":
         return None
     extras = ExtraBodies(world, h, pose)
-    world.extras = extras
+    world.human.extras = extras
     return extras

@@ -2,7 +2,7 @@
 
 ``ContactMonitor.step`` runs after every physics step in which contacts are checked: it
 asks PyBullet for the contact points between the robot and each human body
-(``World.human_regions``: body id -> ISO/TS 15066 region), and keeps one open event per
+(``HumanBodies.regions``: body id -> ISO/TS 15066 region), and keeps one open event per
 (robot link, human body) pair while they touch. At each contact step it takes the deepest
 point of the pair and evaluates, with the robot state of the step before (the state going
 into the impact: after a step the contact impulse has already stopped the link):
@@ -127,7 +127,7 @@ class ContactMonitor:
         """After physics step ``step`` (ending at ``t_s``): update the events; True when any
         robot body touches any human body."""
         w, c = self.world, self.world.client
-        regions = w.human_regions
+        regions = w.human.regions
         pairs: dict[tuple[int, int], tuple] = {}
         for body in regions:
             for pt in pb.getContactPoints(w.robot, body, physicsClientId=c):
@@ -236,7 +236,7 @@ class ContactMonitor:
         v_r = float(np.linalg.norm(tcp_velocity_in_base))
         where = {
             b: np.array(pb.getBasePositionAndOrientation(b, physicsClientId=c)[0])
-            for b in w.human_regions
+            for b in w.human.regions
         }
         prev = self._ssm_prev
         self._ssm_prev = (t_s, where)

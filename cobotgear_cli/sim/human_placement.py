@@ -43,7 +43,7 @@ class HumanPlacer:
     ):
         self.world, self.hand, self.scene = world, hand, scene
         self.has_forearm = forearm is not None
-        self.extras = world.extras
+        self.extras = world.human.extras
         self.moving = not hand.is_static
         self.carries = hand.carries if scene is not None else ()
         self.dropped: set[str] = set()
@@ -55,10 +55,10 @@ class HumanPlacer:
         hand = self.hand
         pose = hand.pose_at(t) if self.extras is not None else None
         self.true_hand = hand.position_at(t) if pose is None else pose.hand
-        self.world.move_hand(self.true_hand)
+        self.world.human.move_hand(self.true_hand)
         if self.has_forearm:
             elbow = hand.elbow_at(t) if pose is None else pose.elbow
-            self.world.move_forearm(elbow, self.true_hand)
+            self.world.human.move_forearm(elbow, self.true_hand)
         if pose is not None:
             self.extras.place(pose)
         for carry in self.carries:

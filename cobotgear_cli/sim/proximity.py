@@ -5,6 +5,7 @@ sphere, forearm capsule, whole-arm bodies) and against the scene. Mixed into ``W
 from __future__ import annotations
 
 from cobotgear_cli.sim.bullet import pb
+from cobotgear_cli.sim.human_bodies import HumanBodies
 
 #: Clearances beyond this are reported as this value (m).
 CLEARANCE_CAP_M = 0.25
@@ -15,11 +16,9 @@ class Proximity:
 
     client: int
     robot: int
-    hand: int | None
-    forearm: int | None
+    human: HumanBodies
     pedestal: int
     scene_bodies: list[int]
-    _human_bodies: tuple[int, ...]
     _link_names: dict[int, str]
 
     def robot_link_names(self) -> dict[int, str]:
@@ -30,14 +29,14 @@ class Proximity:
         """True when any robot body (links and tool) touches a human body: the hand sphere,
         the forearm capsule, or the whole-arm bodies."""
         c = self.client
-        if pb.getContactPoints(self.robot, self.hand, physicsClientId=c):
+        if pb.getContactPoints(self.robot, self.human.hand, physicsClientId=c):
             return True
-        if self.forearm is not None and pb.getContactPoints(
-            self.robot, self.forearm, physicsClientId=c
+        if self.human.forearm is not None and pb.getContactPoints(
+            self.robot, self.human.forearm, physicsClientId=c
         ):
             return True
         return any(
-            pb.getContactPoints(self.robot, b, physicsClientId=c) for b in self._human_bodies
+            pb.getContactPoints(self.robot, b, physicsClientId=c) for b in self.human.extra_ids
         )
 
     def scene_in_contact(self, ignore: set[int] | None = None) -> bool:
@@ -59,9 +58,9 @@ class Proximity:
         which keeps the query cheap); beyond it the cap itself is returned.
         """
         c = self.client
-        pts = pb.getClosestPoints(self.robot, self.hand, max_distance_m, physicsClientId=c)
+        pts = pb.getClosestPoints(self.robot, self.human.hand, max_distance_m, physicsClientId=c)
         best = min((pt[8] for pt in pts), default=max_distance_m)
-        for body in (self.forearm, *self._human_bodies):
+        for body in (self.human.forearm, *self.human.extra_ids):
             if body is not None:
                 pts = pb.getClosestPoints(self.robot, body, max_distance_m, physicsClientId=c)
                 best = min(best, min((pt[8] for pt in pts), default=max_distance_m))

@@ -34,7 +34,7 @@ class Renderer:
     ):
         self.world, self.width, self.height, self.d_at_m = world, width, height, d_at_m
         c = world.client
-        for body in (world.hand, world.forearm, *world.extra_human.values()):
+        for body in (world.human.hand, world.human.forearm, *world.human.extra_ids):
             if body is not None:
                 pb.changeVisualShape(body, -1, rgbaColor=SKIN, physicsClientId=c)
         bead = pb.createVisualShape(pb.GEOM_SPHERE, radius=0.008, rgbaColor=ZONE, physicsClientId=c)

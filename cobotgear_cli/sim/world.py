@@ -1,4 +1,5 @@
-"""The PyBullet world, headless (DIRECT): a UR10 on a pedestal, a floor and the hand body.
+"""The PyBullet world, headless (DIRECT): a UR10 on a pedestal, a floor and the human's
+bodies (``sim/human_bodies.py``); its contact and clearance queries: ``sim/proximity.py``.
 
 PyBullet's world frame has the robot's ``base_link`` at ``(0, 0, pedestal_height_m)``;
 every position this class takes or returns is in UR's base frame (URDF ``base``, rotated
@@ -9,26 +10,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 
 from cobotgear_cli.robot.model import JOINT_NAMES
 from cobotgear_cli.robot.urdf import TOOL_LINK, share_dir, ur10_urdf, ur10_with_tool_urdf
 from cobotgear_cli.sim.bullet import pb
-from cobotgear_cli.sim.pose import HumanPose
+from cobotgear_cli.sim.human_bodies import HumanBodies
 from cobotgear_cli.sim.proximity import Proximity
 
 _RZ_PI = np.array([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
 _RZ_PI_DIAG = np.diag(_RZ_PI).copy()  # the same rotation as an elementwise product
-
-
-class HumanExtras(Protocol):
-    """The whole-arm bodies' owner (``sim/body.py``)."""
-
-    def place(self, pose: HumanPose) -> None: ...
-
-    def remove(self) -> None: ...
 
 
 @dataclass(frozen=True, slots=True)
@@ -45,8 +37,7 @@ class WorldSpec:
 
 
 class World(Proximity):
-    """One PyBullet DIRECT client holding the robot, pedestal, floor and hand; its contact
-    and clearance queries are ``sim/proximity.py``'s."""
+    """One PyBullet DIRECT client holding the robot, pedestal, floor and the human."""
 
     def __init__(self, spec: WorldSpec):
         self.spec = spec
@@ -95,41 +86,18 @@ class World(Proximity):
             pb.changeDynamics(
                 self.robot, j, linearDamping=0.0, angularDamping=0.0, physicsClientId=c
             )
-        self.hand: int | None = None
-        self._hand_at: tuple[float, ...] | None = None
-        self.forearm: int | None = None
-        self._forearm_key: tuple[float, float] | None = None
-        self._forearm_at: tuple[float, ...] | None = None
-        self.extra_human: dict[str, int] = {}  # whole-arm bodies by region (sim/body.py)
-        self.extras: HumanExtras | None = None  # their owner (sim/body.py)
+        self.human = HumanBodies(c, self.base_to_world)
         self.scene_bodies: list[int] = [self.floor, self.pedestal]
-        self.hand_radius_m = float("nan")
         self.free_drive = False
         self._dt = 1.0 / spec.physics_hz
         self._motor = np.zeros(6)  # the velocity target the motors have now (rad/s)
         self._target = np.zeros(6)  # where speedj takes it (rad/s)
         self._accel = math.inf  # speedj acceleration of the leading joint (rad/s^2)
-        self._human_bodies: tuple[int, ...] = ()  # the extra_human ids
         self._ramping = False  # the motors have not reached the target yet
 
     def close(self) -> None:
         if pb.isConnected(self.client):
             pb.disconnect(self.client)
-
-    @property
-    def human_regions(self) -> dict[int, str]:
-        """Body id -> body region ("hand", "forearm", "upper_arm", "head", "torso") of
-        every human body in the world now."""
-        out = {} if self.hand is None else {self.hand: "hand"}
-        if self.forearm is not None:
-            out[self.forearm] = "forearm"
-        out.update({body: region for region, body in self.extra_human.items()})
-        return out
-
-    def set_extra_human_bodies(self, bodies: dict[str, int]) -> None:
-        """The whole-arm bodies (region -> body id) that contacts and clearance include."""
-        self.extra_human = dict(bodies)
-        self._human_bodies = tuple(self.extra_human.values())
 
     # -- frames ------------------------------------------------------------------------
     def base_to_world(self, p_in_base: np.ndarray) -> np.ndarray:
@@ -147,82 +115,19 @@ class World(Proximity):
         hand_radius_m: float,
         forearm: tuple[np.ndarray, float, float] | None = None,
     ) -> None:
-        """Put the robot at rest at ``q0`` in velocity mode and the human in place.
+        """Put the robot at rest at ``q0`` in velocity mode and the human in place (the hand
+        sphere of ``hand_radius_m`` at ``hand_in_base``).
 
         ``forearm`` is (elbow in base, capsule radius m, capsule length m), or None. The
         whole-arm bodies of an earlier run are removed (``sim/body.py`` adds them anew).
         """
         c = self.client
-        if self.extras is not None:  # the whole-arm bodies of the last run
-            self.extras.remove()
-            self.extras = None
+        self.human.drop_extras()
         for j, qj in zip(self.joints, q0, strict=True):
             pb.resetJointState(self.robot, j, float(qj), 0.0, physicsClientId=c)
-        if self.hand is None or not math.isclose(self.hand_radius_m, hand_radius_m):
-            if self.hand is not None:
-                pb.removeBody(self.hand, physicsClientId=c)
-            shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=hand_radius_m, physicsClientId=c)
-            self.hand = pb.createMultiBody(0.0, shape, physicsClientId=c)
-            self.hand_radius_m = hand_radius_m
-        self._hand_at = None
-        self.move_hand(hand_in_base)
-        if forearm is None:
-            if self.forearm is not None:
-                pb.removeBody(self.forearm, physicsClientId=c)
-                self.forearm = None
-                self._forearm_key = None
-        else:
-            elbow, radius, length = forearm
-            key = (round(radius, 9), round(length, 9))
-            if self.forearm is None or key != self._forearm_key:
-                if self.forearm is not None:
-                    pb.removeBody(self.forearm, physicsClientId=c)
-                shape = pb.createCollisionShape(
-                    pb.GEOM_CAPSULE, radius=radius, height=length, physicsClientId=c
-                )
-                self.forearm = pb.createMultiBody(0.0, shape, physicsClientId=c)
-                self._forearm_key = key
-            self._forearm_at = None
-            self.move_forearm(elbow, hand_in_base)
+        self.human.place(hand_in_base, hand_radius_m, forearm)
         self._set_motors(np.zeros(6))
         self.command_velocity(np.zeros(6))
-
-    def move_forearm(self, elbow_in_base: np.ndarray, hand_in_base: np.ndarray) -> None:
-        """Place the forearm capsule between elbow and hand (its axis along elbow-hand)."""
-        if self.forearm is None:
-            return
-        key = tuple(float(x) for x in (*elbow_in_base, *hand_in_base))
-        if key == self._forearm_at:
-            return
-        self._forearm_at = key
-        e = self.base_to_world(elbow_in_base)
-        h = self.base_to_world(hand_in_base)
-        axis = h - e
-        n = float(np.linalg.norm(axis))
-        z = axis / n if n > 1e-9 else np.array([0.0, 0.0, 1.0])
-        # quaternion rotating +z onto the axis: (+z x axis, 1 + cos), the cross product
-        # written out in numpy's own order of operations (the same bits, without its cost)
-        z0, z1, z2 = (float(v) for v in z)
-        cross = [0.0 * z2 - 1.0 * z1, 1.0 * z0 - 0.0 * z2, 0.0 * z1 - 0.0 * z0]
-        w = 1.0 + z2
-        quat = [0.0, 1.0, 0.0, 0.0] if w < 1e-9 else [*cross, w]
-        qn = np.array(quat) / np.linalg.norm(quat)
-        pb.resetBasePositionAndOrientation(
-            self.forearm, ((e + h) / 2.0).tolist(), qn.tolist(), physicsClientId=self.client
-        )
-
-    def move_hand(self, hand_in_base: np.ndarray) -> None:
-        """Place the hand sphere; a no-op when it has not moved (keeps contact caches)."""
-        p = tuple(float(x) for x in hand_in_base)
-        if p == self._hand_at:
-            return
-        self._hand_at = p
-        pb.resetBasePositionAndOrientation(
-            self.hand,
-            self.base_to_world(hand_in_base).tolist(),
-            [0, 0, 0, 1],
-            physicsClientId=self.client,
-        )
 
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
         states = pb.getJointStates(self.robot, self.joints, physicsClientId=self.client)

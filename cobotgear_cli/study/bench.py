@@ -182,9 +182,9 @@ def bench_loop(
         for k in range(steps):
             if moving:  # the bare scene still moves its human, as the loop does
                 h = hand.position_at(k * dt)
-                bare_world.move_hand(h)
+                bare_world.human.move_hand(h)
                 if forearm is not None:
-                    bare_world.move_forearm(hand.elbow_at(k * dt), h)
+                    bare_world.human.move_forearm(hand.elbow_at(k * dt), h)
             if k % n_tick == 0 and k // n_tick < len(commands):
                 bare_world.command_velocity(commands[k // n_tick], accel)
             bare_world.step()

@@ -31,15 +31,15 @@ def test_regions_of_each_body_kind_and_no_leftovers(setup):
     far = StaticHand((0.0, -2.0, 0.5), cfg.human.elbow_offset)
     whole = _with(cfg, body="whole_arm")
     place_human(world, q0, far, whole.human)
-    assert sorted(world.human_regions.values()) == sorted(
+    assert sorted(world.human.regions.values()) == sorted(
         ["hand", "forearm", "upper_arm", "head", "torso"]
     )
     place_human(world, q0, far, whole.human)  # a second run: rebuilt, not doubled
-    assert len(world.human_regions) == 5
+    assert len(world.human.regions) == 5
     place_human(world, q0, far, cfg.human)  # back to the paper's human
     paper = ["forearm", "hand"] if cfg.human.forearm else ["hand"]
-    assert sorted(world.human_regions.values()) == paper
-    assert world.extras is None and world.extra_human == {}
+    assert sorted(world.human.regions.values()) == paper
+    assert world.human.extras is None and world.human.extra == {}
 
 
 def test_extra_bodies_sit_at_the_pose_and_touch_the_robot(setup):
@@ -62,8 +62,8 @@ def test_extra_bodies_sit_at_the_pose_and_touch_the_robot(setup):
     import pybullet as pb
 
     touched = {
-        world.human_regions[b]
-        for b in world.human_regions
+        world.human.regions[b]
+        for b in world.human.regions
         if pb.getContactPoints(world.robot, b, physicsClientId=world.client)
     }
     assert touched == {"head"}
@@ -77,7 +77,7 @@ def test_upper_arm_capsule_spans_shoulder_to_elbow(setup):
     pose = person.pose_at(0.0)
     import pybullet as pb
 
-    body = world.extra_human["upper_arm"]
+    body = world.human.extra["upper_arm"]
     r = cfg.human.whole_arm.upper_arm_radius_m
     for point, outside in ((pose.shoulder, 0.0), (pose.elbow, 0.0), (pose.head, 0.05)):
         probe = pb.createCollisionShape(pb.GEOM_SPHERE, radius=1e-3, physicsClientId=world.client)

@@ -86,9 +86,9 @@ def test_every_human_body_has_a_region_with_limits(none_in_path):
     world = world_for(spec.config)
     far = np.array([0.0, -3.0, 0.5])
     world.reset(ELBOW_UP_SEED_RAD, far, 0.04, (far + np.array([0.0, 0.25, 0.0]), 0.035, 0.25))
-    regions = world.human_regions
-    assert set(regions) == {world.hand, world.forearm}
+    regions = world.human.regions
+    assert set(regions) == {world.human.hand, world.human.forearm}
     assert sorted(regions.values()) == ["forearm", "hand"]
     assert set(regions.values()) <= set(REGION_LIMITS)
     world.reset(ELBOW_UP_SEED_RAD, far, 0.04, None)
-    assert list(world.human_regions.values()) == ["hand"]
+    assert list(world.human.regions.values()) == ["hand"]

@@ -30,7 +30,7 @@ def test_clearance_and_contact_against_pybullet_queries(setup):
     world.reset(q0, flange + np.array([0.0, 0.0, 0.6]), 0.04)
     far = world.clearance_m()
     assert far > 0.1 and not world.hand_in_contact()
-    world.move_hand(flange)  # hand centre at the flange: inside wrist 3
+    world.human.move_hand(flange)  # hand centre at the flange: inside wrist 3
     world.step()
     assert world.clearance_m() < 0.0
     assert world.hand_in_contact()
@@ -116,6 +116,6 @@ def test_the_tool_is_a_collision_body(setup):
     world.reset(q0, mid + side * 0.08, r_hand)
     # the geometry: the hand surface 8 cm - 4 cm - 1.75 cm from the cylinder's side
     assert abs(world.clearance_m() - (0.08 - r_hand - r_tool)) < 0.002
-    world.move_hand(kin.tcp_in_base)  # the hand centre at the TCP: a contact on the tool
+    world.human.move_hand(kin.tcp_in_base)  # the hand centre at the TCP: a contact on the tool
     world.step()
     assert world.clearance_m() < 0.0 and world.hand_in_contact()
