@@ -1,12 +1,14 @@
 """The human: where the hand and the forearm really are (ground truth), over time.
 
-Motion sources (``human.motion`` in the config):
+:class:`HandMotion` is what every motion offers the run; the kinds (``human.motion``)
+are built by ``sim/motions/``, from these pieces:
 
-- ``static``: the hand stays at one position (the paper's section III placements);
-- ``reaches``: scripted minimum-jerk reaches (Flash & Hogan 1985) from a rest position to
-  targets and back, each with a dwell time;
-- ``random``: reaches to random targets at random times, reproducible from the seed;
-- ``replay``: a recorded trajectory from CSV (``t,x,y,z`` and optional
+- :class:`StaticHand`: the hand stays at one position (the paper's section III placements);
+- :class:`SegmentMotion`: minimum-jerk segments (Flash & Hogan 1985) from a rest position,
+  for scripted reaches to targets and back with a dwell time (:func:`reach_segments`),
+  random ones reproducible from the seed (:func:`random_reaches`), and the pick-and-place
+  person (``tasks/pick_place.py``);
+- :class:`ReplayMotion`: a recorded trajectory from CSV (``t,x,y,z`` and optional
   ``elbow_x,elbow_y,elbow_z``, base frame, m and s), linearly interpolated (the reader:
   ``sim/replay.py``).
 
