@@ -8,8 +8,9 @@ builds the motion from its section, is ``sim/motions/``; the schema imports no
 simulation, so the sections live here, below it.
 
 A section declares ``reads``, the dotted keys no other kind reads (``config/relevance.py``
-refuses ``--set`` of them with another motion), and ``inputs``, the keys naming files
-the run reads (hashed into the run identity, ``study/identity.py``). The keys stay flat
+refuses ``--set`` of them with another motion), ``inputs``, the keys naming files the
+run reads (hashed into the run identity, ``study/identity.py``), and ``needs``, the keys
+it cannot do without. The keys stay flat
 on ``[human]``, as today's experiment files have them; a section is a view of them, so
 ``model_dump()`` does not depend on it.
 
@@ -94,6 +95,15 @@ class MotionSection(BaseModel):
     reads: ClassVar[tuple[str, ...]] = ()
     #: dotted keys naming an input file of the run
     inputs: ClassVar[tuple[str, ...]] = ()
+    #: (field, as the message names it) of the keys this kind cannot do without
+    needs: ClassVar[tuple[tuple[str, str], ...]] = ()
+
+    @model_validator(mode="after")
+    def _needs(self) -> MotionSection:
+        for field, shown in self.needs:
+            if not getattr(self, field):
+                raise ValueError(f"human.motion = '{self.kind}' needs {shown}")
+        return self
 
     def input_files(self) -> dict[str, str]:
         """The input files the run reads, by dotted key: their paths."""
@@ -125,14 +135,9 @@ class ReachesSection(MotionSection):
     kind: Literal["reaches"]
     reads: ClassVar[tuple[str, ...]] = ("human.reaches",)
     rest: Vec3
+    needs: ClassVar[tuple[tuple[str, str], ...]] = (("reaches", "[[human.reaches]]"),)
     reaches: tuple[Reach, ...] = ()
     max_speed_mps: float
-
-    @model_validator(mode="after")
-    def _some(self) -> ReachesSection:
-        if not self.reaches:
-            raise ValueError("human.motion = 'reaches' needs [[human.reaches]]")
-        return self
 
 
 class RandomSection(MotionSection):
@@ -151,14 +156,9 @@ class ReplaySection(MotionSection):
     kind: Literal["replay"]
     reads: ClassVar[tuple[str, ...]] = ("human.replay_csv", "human.replay_max_mb")
     inputs: ClassVar[tuple[str, ...]] = ("human.replay_csv",)
+    needs: ClassVar[tuple[tuple[str, str], ...]] = (("replay_csv", "human.replay_csv"),)
     replay_csv: str | None = None
     replay_max_mb: float
-
-    @model_validator(mode="after")
-    def _file(self) -> ReplaySection:
-        if not self.replay_csv:
-            raise ValueError("human.motion = 'replay' needs human.replay_csv")
-        return self
 
 
 class TaskSection(MotionSection):

@@ -38,7 +38,6 @@ from cobotgear_cli.sim.setup import (
 from cobotgear_cli.sim.ticks import ControlTicks, FreeDrive
 from cobotgear_cli.sim.trace import TraceRecorder, TraceSample
 from cobotgear_cli.tasks.goals import task_plan
-from cobotgear_cli.tasks.plan import Attach, Release
 from cobotgear_cli.tasks.run import TaskRun
 
 
@@ -125,10 +124,7 @@ class _Episode:
         tcp = kin.tcp_in_base
         action = self.task.advance(t, tcp, kin.jacobian_in_base[:3] @ dq)
         if self.scene is not None:
-            if isinstance(action, Release):
-                self.scene.release()
-            elif isinstance(action, Attach):
-                self.scene.attach(action.name, tcp)
+            self.scene.act(action, tcp)
         goal = (self.task.goal, self.task.goal_velocity)
         self.control.step(t, self.robot, est, goal, self.world, self.free_drive)
 
@@ -157,15 +153,7 @@ class _Episode:
         self.trace.record(sample)
 
     def _scene_ignore(self) -> set[int] | None:
-        """The scene bodies a robot link may touch now: the grasped object, and the one
-        the suction cup is about to pick."""
-        if self.scene is None:
-            return None
-        ignore = self.scene.grasp_ignore()
-        action = self.task.action
-        if isinstance(action, Attach):  # the suction cup meeting the object it picks
-            ignore |= {self.scene.bodies[action.name]}
-        return ignore
+        return None if self.scene is None else self.scene.contact_ignore(self.task.action)
 
     def _finish(self, t: float, stats: LoopStats) -> RunOutcome:
         media = self.media.finish()

@@ -16,7 +16,7 @@ import numpy as np
 
 from cobotgear_cli.config import ExperimentConfig, HumanConfig
 from cobotgear_cli.controller.state import HandEstimate, TrackedPoint
-from cobotgear_cli.sim.human import HandMotion
+from cobotgear_cli.sim.human import HandMotion, MotionDefaults
 from cobotgear_cli.sim.pose import HumanPose
 from cobotgear_cli.sim.setup import run_tracker
 from cobotgear_cli.sim.tracker import Tracker
@@ -24,7 +24,7 @@ from cobotgear_cli.sim.tracker import Tracker
 _SEED_STRIDE = 2**33
 
 
-class PointView:
+class PointView(MotionDefaults):
     """A motion seen as one of its points, for a tracker (which reads ``position_at``)."""
 
     def __init__(self, motion: HandMotion, name: str):

@@ -15,6 +15,7 @@ import numpy as np
 from cobotgear_cli.config import SceneConfig
 from cobotgear_cli.sim.bullet import pb
 from cobotgear_cli.sim.world import World
+from cobotgear_cli.tasks.plan import Action, Attach, Release
 
 
 @dataclass
@@ -132,6 +133,21 @@ class Scene:
 
     def grasp_ignore(self) -> set[int]:
         return {self.bodies[self.attached[0]]} if self.attached else set()
+
+    def act(self, action: Action, tcp_in_base: np.ndarray) -> None:
+        """Do the action of a goal the TCP (at ``tcp_in_base``) has reached."""
+        if isinstance(action, Release):
+            self.release()
+        elif isinstance(action, Attach):
+            self.attach(action.name, tcp_in_base)
+
+    def contact_ignore(self, next_action: Action) -> set[int]:
+        """The bodies a robot link may touch now: the object held, and the one the suction
+        cup is about to pick (``next_action``)."""
+        ignore = self.grasp_ignore()
+        if isinstance(next_action, Attach):
+            ignore |= {self.bodies[next_action.name]}
+        return ignore
 
     # -- the human's objects ----------------------------------------------------------------
     def place(self, name: str, position_in_base: np.ndarray) -> None:
