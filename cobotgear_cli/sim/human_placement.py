@@ -29,9 +29,10 @@ def place_human(w: World, q0: np.ndarray, hand: HandMotion, h: HumanConfig) -> F
 
 
 class HumanPlacer:
-    """Moves the human's bodies in ``world`` (placed by ``place_human``) to the motion's
-    pose, and the carried objects of ``scene`` with the hand (``grip`` below it);
-    ``true_hand`` is the hand centre placed last (base frame, m)."""
+    """Moves the human's bodies in ``world`` (placed by ``place_human``, which returned
+    the forearm) to the motion's pose, and the carried objects of ``scene`` with the hand
+    (``grip``: the hand centre above an object's, m); ``true_hand`` is the hand centre
+    placed last (base frame, m)."""
 
     def __init__(
         self,
@@ -40,16 +41,17 @@ class HumanPlacer:
         forearm: Forearm | None,
         scene: Scene | None,
         grip: np.ndarray,
+        every_step: bool = False,
     ):
-        self.world, self.hand, self.scene = world, hand, scene
+        self.world, self.hand, self.scene, self.grip = world, hand, scene, grip
         self.has_forearm = forearm is not None
         self.extras = world.human.extras
         self.moving = not hand.is_static
         self.carries = hand.carries if scene is not None else ()
         self.dropped: set[str] = set()
         self.true_hand = hand.position_at(0.0)
-        self.grip = grip  # carried object's centre to the hand centre (base frame, m)
-        self.follow = bool(self.carries)  # placed every physics step, not only when near
+        # placed every physics step (carrying, or animated), not only when near the robot
+        self.follow = every_step or bool(self.carries)
 
     def move(self, t: float) -> None:
         hand = self.hand

@@ -74,11 +74,11 @@ class _Episode:
         plan = task_plan(cfg)
         self.scene = Scene.build(world, cfg.scene) if cfg.task.kind == "pick_and_place" else None
         grip = np.array([0.0, 0.0, cfg.human.radius_m + cfg.scene.object_half_size_m])
-        self.human = HumanPlacer(world, hand, forearm, self.scene, grip)
+        self.media = MediaRecorder(world, cfg, opts, hand.position_at(0.0))
+        every_step = bool(self.media.every)
+        self.human = HumanPlacer(world, hand, forearm, self.scene, grip, every_step)
         self.task = TaskRun(cfg.task, plan, hand.end_s if self.human.carries else 0.0)
         self.trace = TraceRecorder(points.columns)
-        self.media = MediaRecorder(world, cfg, opts, self.human.true_hand)
-        self.human.follow = self.human.follow or bool(self.media.every)
 
     def run(self) -> RunOutcome:
         sim = self.spec.config.sim
