@@ -2,7 +2,7 @@
 
 ``ContactMonitor.step`` runs after every physics step in which contacts are checked: it
 asks PyBullet for the contact points between the robot and each human body
-(``World.human_regions``: body id -> ISO/TS 15066 region), and keeps one open event per
+(``HumanBodies.regions``: body id -> ISO/TS 15066 region), and keeps one open event per
 (robot link, human body) pair while they touch. At each contact step it takes the deepest
 point of the pair and evaluates, with the robot state of the step before (the state going
 into the impact: after a step the contact impulse has already stopped the link):
@@ -13,11 +13,11 @@ into the impact: after a step the contact impulse has already stopped the link):
   robot does not bring) and its effective mass along the normal (pinocchio,
   ``robot/effective_mass.py``);
 - the human point's velocity (the body's pose now and one step earlier, finite difference);
-- the closing speed along the normal and the transferred energy (``analysis/pfl.py``).
+- the closing speed along the normal and the transferred energy (``safety/pfl.py``).
 
 ``ssm_sample`` runs at every trace sample: the time during which a moving robot (TCP faster
 than 0.01 m/s, not in free drive) is closer to a human body than the protective distance
-S_p computed with the human's real speed toward the TCP (``analysis/separation.py``).
+S_p computed with the human's real speed toward the TCP (``safety/separation.py``).
 """
 
 from __future__ import annotations
@@ -26,19 +26,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from cobotgear_cli.analysis.pfl import (
+from cobotgear_cli.config import ExperimentConfig
+from cobotgear_cli.robot.effective_mass import EffectiveMass
+from cobotgear_cli.robot.model import UR10Model
+from cobotgear_cli.safety.pfl import (
     MOVING_SPEED_MPS,
     ContactEvent,
     contact_event,
     region_limits,
     transferred_energy_j,
 )
-from cobotgear_cli.analysis.separation import protective_distance_m
-from cobotgear_cli.config import ExperimentConfig
-from cobotgear_cli.robot.effective_mass import EffectiveMass
-from cobotgear_cli.robot.model import UR10Model
+from cobotgear_cli.safety.separation import protective_distance_m
 from cobotgear_cli.sim.bullet import pb
-from cobotgear_cli.sim.world import CLEARANCE_CAP_M, World
+from cobotgear_cli.sim.proximity import CLEARANCE_CAP_M
+from cobotgear_cli.sim.world import World
 
 Pose = tuple[np.ndarray, np.ndarray]  # position (world, m), rotation matrix
 
@@ -126,7 +127,7 @@ class ContactMonitor:
         """After physics step ``step`` (ending at ``t_s``): update the events; True when any
         robot body touches any human body."""
         w, c = self.world, self.world.client
-        regions = w.human_regions
+        regions = w.human.regions
         pairs: dict[tuple[int, int], tuple] = {}
         for body in regions:
             for pt in pb.getContactPoints(w.robot, body, physicsClientId=c):
@@ -235,7 +236,7 @@ class ContactMonitor:
         v_r = float(np.linalg.norm(tcp_velocity_in_base))
         where = {
             b: np.array(pb.getBasePositionAndOrientation(b, physicsClientId=c)[0])
-            for b in w.human_regions
+            for b in w.human.regions
         }
         prev = self._ssm_prev
         self._ssm_prev = (t_s, where)

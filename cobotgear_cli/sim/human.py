@@ -1,12 +1,14 @@
 """The human: where the hand and the forearm really are (ground truth), over time.
 
-Motion sources (``human.motion`` in the config):
+:class:`HandMotion` is what every motion offers the run; the kinds (``human.motion``)
+are built by ``sim/motions/``, from these pieces:
 
-- ``static``: the hand stays at one position (the paper's section III placements);
-- ``reaches``: scripted minimum-jerk reaches (Flash & Hogan 1985) from a rest position to
-  targets and back, each with a dwell time;
-- ``random``: reaches to random targets at random times, reproducible from the seed;
-- ``replay``: a recorded trajectory from CSV (``t,x,y,z`` and optional
+- :class:`StaticHand`: the hand stays at one position (the paper's section III placements);
+- :class:`SegmentMotion`: minimum-jerk segments (Flash & Hogan 1985) from a rest position,
+  for scripted reaches to targets and back with a dwell time (:func:`reach_segments`),
+  random ones reproducible from the seed (:func:`random_reaches`), and the pick-and-place
+  person (``tasks/pick_place.py``);
+- :class:`ReplayMotion`: a recorded trajectory from CSV (``t,x,y,z`` and optional
   ``elbow_x,elbow_y,elbow_z``, base frame, m and s), linearly interpolated (the reader:
   ``sim/replay.py``).
 
@@ -20,19 +22,29 @@ from __future__ import annotations
 
 import bisect
 import math
-from dataclasses import dataclass
 from itertools import pairwise
 from typing import Protocol
 
 import numpy as np
 
+from cobotgear_cli.config.motions import RandomReaches
 from cobotgear_cli.sim.pose import DEFAULT_OFFSETS, BodyOffsets, HumanPose
+from cobotgear_cli.tasks.plan import Carry, Segment
 
 Vec3 = tuple[float, float, float]
 
 
 class HandMotion(Protocol):
-    """Ground-truth hand centre and elbow (m, base frame) as functions of time (s)."""
+    """Ground-truth hand centre and elbow (m, base frame) and the whole pose as functions
+    of time (s); whether it is static; the scene objects it carries (pick and place) and
+    when its scripted part ends (s); the peak speed of any of its points (m/s, 0 when
+    ``human.max_speed_mps`` bounds it) and its own forearm length (m, None: from
+    ``human.elbow_offset``)."""
+
+    is_static: bool
+    carries: tuple[Carry, ...]
+    peak_speed_mps: float
+    forearm_length_m: float | None
 
     def position_at(self, t_s: float) -> np.ndarray: ...
 
@@ -41,7 +53,21 @@ class HandMotion(Protocol):
     def pose_at(self, t_s: float) -> HumanPose: ...
 
     @property
-    def is_static(self) -> bool: ...
+    def end_s(self) -> float: ...
+
+
+class MotionDefaults:
+    """What most motions declare: moving, carrying nothing, bounded by the config's peak
+    speed, with the configured forearm, no scripted end."""
+
+    is_static = False
+    carries: tuple[Carry, ...] = ()
+    peak_speed_mps = 0.0
+    forearm_length_m: float | None = None
+
+    @property
+    def end_s(self) -> float:
+        return 0.0
 
 
 def min_jerk(s: float) -> float:
@@ -55,17 +81,7 @@ def min_jerk_peak_speed(distance_m: float, duration_s: float) -> float:
     return 1.875 * distance_m / duration_s
 
 
-@dataclass(frozen=True, slots=True)
-class Segment:
-    """One minimum-jerk move from ``p0`` to ``p1`` starting at ``t0_s`` for ``duration_s``."""
-
-    t0_s: float
-    duration_s: float
-    p0: np.ndarray
-    p1: np.ndarray
-
-
-class _Posed:
+class _Posed(MotionDefaults):
     """``pose_at`` from ``position_at`` and ``elbow_at`` with the body's fixed offsets."""
 
     body_offsets: BodyOffsets = DEFAULT_OFFSETS
@@ -106,9 +122,8 @@ class StaticHand(_WithElbow):
 
 
 class SegmentMotion(_WithElbow):
-    """Piecewise minimum-jerk motion: rest at ``rest`` between the segments."""
-
-    is_static = False
+    """Piecewise minimum-jerk motion: rest at ``rest`` between the segments; ``carries``:
+    the scene objects the hand carries meanwhile."""
 
     def __init__(
         self,
@@ -116,7 +131,9 @@ class SegmentMotion(_WithElbow):
         segments: list[Segment],
         elbow_offset: Vec3,
         body_offsets: BodyOffsets = DEFAULT_OFFSETS,
+        carries: tuple[Carry, ...] = (),
     ):
+        self.carries = carries
         self.rest = np.array(rest, dtype=float)
         self.segments = sorted(segments, key=lambda s: s.t0_s)
         self._starts = [s.t0_s for s in self.segments]
@@ -161,37 +178,27 @@ def reach_segments(rest: Vec3, reaches: list[tuple[float, Vec3, float, float]]) 
 
 
 def random_reaches(
-    seed: int,
-    rest: Vec3,
-    box_min: Vec3,
-    box_max: Vec3,
-    horizon_s: float,
-    mean_interval_s: float,
-    duration_s: tuple[float, float],
-    dwell_s: tuple[float, float],
-    max_speed_mps: float = math.inf,
+    seed: int, rest: Vec3, box: RandomReaches, max_speed_mps: float = math.inf
 ) -> list[tuple[float, Vec3, float, float]]:
     """Reaches to uniform targets in a box, Poisson-spaced in time, from ``seed``; a reach
     is slowed down when its minimum-jerk peak speed would exceed ``max_speed_mps``."""
     rng = np.random.default_rng(seed)
     out: list[tuple[float, Vec3, float, float]] = []
-    t = float(rng.exponential(mean_interval_s))
-    while t < horizon_s:
-        target = tuple(float(v) for v in rng.uniform(box_min, box_max))
-        dur = float(rng.uniform(*duration_s))
+    t = float(rng.exponential(box.mean_interval_s))
+    while t < box.horizon_s:
+        target = tuple(float(v) for v in rng.uniform(box.box_min, box.box_max))
+        dur = float(rng.uniform(box.duration_min_s, box.duration_max_s))
         dist = float(np.linalg.norm(np.subtract(target, rest)))
         dur = max(dur, 1.875 * dist / max_speed_mps)
-        dwell = float(rng.uniform(*dwell_s))
+        dwell = float(rng.uniform(box.dwell_min_s, box.dwell_max_s))
         out.append((t, target, dur, dwell))  # type: ignore[arg-type]
-        t += 2.0 * dur + dwell + float(rng.exponential(mean_interval_s))
+        t += 2.0 * dur + dwell + float(rng.exponential(box.mean_interval_s))
     return out
 
 
 class ReplayMotion(_Posed):
     """A recorded trajectory, linearly interpolated (held before the first and after the
     last sample)."""
-
-    is_static = False
 
     def __init__(
         self,
@@ -200,8 +207,8 @@ class ReplayMotion(_Posed):
         elbow: np.ndarray,
         body_offsets: BodyOffsets = DEFAULT_OFFSETS,
     ):
-        # contiguous arrays: np.interp copies a strided one on every call (O(samples) per
-        # lookup: 10 000 lookups in a 1.4-million-sample file took 467 s, now milliseconds)
+        # contiguous arrays: np.interp copies a strided one on every call (a lookup would
+        # cost O(samples))
         self.t = np.ascontiguousarray(t_s)
         self.hand = hand
         self.elbow = elbow
