@@ -1,5 +1,9 @@
 """The project's exception types. Only the CLI turns them into a message and exit code 2."""
 
+from __future__ import annotations
+
+from collections.abc import Callable
+
 
 class CobotGearError(Exception):
     """Base class of every error the tool raises on purpose."""
@@ -23,3 +27,25 @@ class Interrupted(CobotGearError):
     def __init__(self, message: str, finished: int = 0, total: int = 0):
         super().__init__(message)
         self.finished, self.total = finished, total
+
+
+class Key(str):
+    """A request field or dotted config key inside an error message (``episodes``,
+    ``human.tracked_points``); the CLI writes the option that sets it instead."""
+
+
+class RequestError(ConfigError):
+    """A value of a request is invalid. ``key`` names it (a request field or a dotted
+    config key); the message is ``parts`` joined, where each :class:`Key` part is a key
+    that a caller may word its own way (:meth:`worded`)."""
+
+    def __init__(self, key: str, *parts: str) -> None:
+        super().__init__("".join(parts))
+        self.key, self.parts = key, parts
+
+    def __reduce__(self) -> tuple[type, tuple[str, ...]]:  # keep the key across processes
+        return (type(self), (self.key, *self.parts))
+
+    def worded(self, name: Callable[[str], str]) -> str:
+        """The message with every :class:`Key` part written as ``name(key)``."""
+        return "".join(name(str(p)) if isinstance(p, Key) else p for p in self.parts)

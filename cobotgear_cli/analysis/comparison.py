@@ -8,8 +8,10 @@ import math
 import numpy as np
 import pandas as pd
 
-#: The controller modes whose time is reported per episode.
-MODES = ("position", "avoid_type1", "avoid_type2", "free_drive", "protective_stop", "ssm_slow")
+from cobotgear_cli.controller import Mode
+
+#: The controller modes whose time is reported per episode, in the ``Mode`` enum's order.
+MODES = tuple(m.value for m in Mode)
 
 
 def rms_jerk(trace: pd.DataFrame) -> float:

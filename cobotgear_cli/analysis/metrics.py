@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from itertools import pairwise
 from typing import TYPE_CHECKING
@@ -102,6 +103,19 @@ def _duration(outcome: RunOutcome) -> float:
     return round(t, 6) if t == t else outcome.progress.duration_s
 
 
+#: The summary's ``time_<mode>_s`` columns, one per controller mode, in the enum's order.
+MODE_TIME_COLUMNS = tuple(f"time_{m.value}_s" for m in Mode)
+
+
+def mode_times(modes: Sequence[str], period: float) -> dict[str, float]:
+    """Seconds spent in each mode (``modes``: one per controller tick of ``period`` s), by
+    column (:data:`MODE_TIME_COLUMNS`), rounded to 9 decimals."""
+    count = dict.fromkeys(Mode, 0)
+    for m in modes:
+        count[Mode(m)] += 1
+    return {c: round(count[m] * period, 9) for c, m in zip(MODE_TIME_COLUMNS, Mode, strict=True)}
+
+
 def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = None) -> RunSummary:
     spec = outcome.spec
     cfg = spec.config
@@ -111,9 +125,6 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
     dev = deviation_from_segment(tcp, np.array(cfg.task.start), np.array(cfg.task.goal))
     period = cfg.sim.steps_per_tick / cfg.sim.physics_hz
     modes = outcome.tick_modes
-    count = {m: 0 for m in Mode}
-    for m in modes:
-        count[Mode(m)] += 1
     switches = sum(a != b for a, b in pairwise(modes))
     c = cfg.controller
     # the hand columns say where a static hand was; a moving hand has no one position
@@ -142,11 +153,7 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         min_clearance_m=float(tr["clearance"].min()),
         contact_steps=outcome.contacts.steps,
         max_path_deviation_m=float(dev.max()),
-        time_position_s=round(count[Mode.POSITION] * period, 9),
-        time_avoid_type1_s=round(count[Mode.AVOID_TYPE1] * period, 9),
-        time_avoid_type2_s=round(count[Mode.AVOID_TYPE2] * period, 9),
-        time_free_drive_s=round(count[Mode.FREE_DRIVE] * period, 9),
-        time_protective_stop_s=round(count[Mode.PROTECTIVE_STOP] * period, 9),
+        **mode_times(modes, period),
         mode_switches=switches,
         tracker=cfg.tracker.model,
         laps=_laps(outcome),
@@ -175,7 +182,6 @@ def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = Non
         max_contact_energy_j=round(pfl.max_contact_energy_j, 9),
         pfl_exceeded=pfl.pfl_exceeded,
         ssm_violation_s=outcome.ssm_violation_s,
-        time_ssm_slow_s=round(count[Mode.SSM_SLOW] * period, 9),
     )
 
 

@@ -10,6 +10,7 @@ from typing import TypeVar
 
 import typer
 
+from cobotgear_cli.cli.flags import message
 from cobotgear_cli.errors import CobotGearError, Interrupted
 
 F = TypeVar("F", bound=Callable[..., object])
@@ -40,7 +41,7 @@ def boundary(fn: F) -> F:
             typer.secho(f"{exc}; {RESUME_HINT}", fg=typer.colors.YELLOW, err=True)
             raise typer.Exit(130) from None
         except CobotGearError as exc:
-            fail(str(exc))
+            fail(message(exc))
         except OSError as exc:  # a full disk, a file too large, a read-only --out, ...
             fail(os_error_line(exc))
         return None

@@ -90,3 +90,25 @@ class PhaseProgress:
         if self._cm is not None:
             self._cm.__exit__(None, None, None)
             self._cm = self._bar = None
+
+
+class StartedProgress:
+    """A progress that appears on its first call (``update(0)``: the command has passed
+    its checks), so that a refused command shows none."""
+
+    def __init__(self, label: str, total: int | None) -> None:
+        self.label, self.total = label, total
+        self._cm = None
+        self._bar: Updater | None = None
+
+    def update(self, n: int) -> None:
+        if self._bar is None:
+            self._cm = progress(self.label, self.total)
+            self._bar = self._cm.__enter__()
+        if n:
+            self._bar.update(n)
+
+    def close(self) -> None:
+        if self._cm is not None:
+            self._cm.__exit__(None, None, None)
+            self._cm = self._bar = None

@@ -10,6 +10,7 @@ from typing import Annotated
 import typer
 
 from cobotgear_cli.cli.boundary import boundary
+from cobotgear_cli.cli.flags import evaluation_command
 from cobotgear_cli.cli.options import (
     DEFAULT_WORKERS,
     DEFAULT_WORKERS_MAX,
@@ -20,7 +21,7 @@ from cobotgear_cli.cli.options import (
     cap_workers,
     check_out,
 )
-from cobotgear_cli.cli.progress import PhaseProgress, progress
+from cobotgear_cli.cli.progress import PhaseProgress, StartedProgress, progress
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES
 
 
@@ -100,34 +101,30 @@ def evaluate(
     ] = "hand",
 ) -> None:
     """Randomized, paired episodes per controller: collision rates, clearance, overhead."""
-    from cobotgear_cli.study.episodes import check_distribution, check_tracked
-    from cobotgear_cli.study.evaluate import check_episodes
     from cobotgear_cli.study.evaluate import evaluate as run_evaluation
-    from cobotgear_cli.study.executor import check_scheduler
-    from cobotgear_cli.study.grid import check_grid, parse_grid, run_grid
-    from cobotgear_cli.study.outdir import check_owner
+    from cobotgear_cli.study.grid import run_grid
+    from cobotgear_cli.study.grid_spec import parse_grid
+    from cobotgear_cli.study.request import EvaluationRequest
 
-    check_distribution(distribution)  # before the progress bar: one line on bad input
-    points = check_tracked(tracked)
     names = tuple(c.strip() for c in controllers.split(",") if c.strip())
     cells = parse_grid(grid) if grid else None
-    if cells:
-        check_grid(task, episodes, names, cells)  # refuse bad cells before the progress bar
-    values = [c.values for c in cells.cells()] if cells else [()]
-    check_episodes(task, episodes, names, values, seed, distribution, points)
-    if scheduler:
-        check_scheduler(scheduler)
-    if not cells:
-        check_owner(out, None)  # again under the lock; here so that it refuses before the bar
-    check_out(out)
-    t0 = time.perf_counter()
     total = episodes * len(names) * (cells.size if cells else 1)
     workers = cap_workers(workers, workers_max, total + 1)  # + the baseline
-    with progress("episodes", total) as bar:
-        kwargs = dict(task=task, episodes=episodes, controllers=names, out=out, seed=seed)
-        kwargs |= dict(workers=workers, scheduler=scheduler, resume=resume, progress=bar.update)
-        kwargs |= dict(distribution=distribution, tracked=points)
-        df = run_grid(grid=cells, **kwargs) if cells else run_evaluation(**kwargs)
+    fields = dict(task=task, episodes=episodes, controllers=names, seed=seed, workers=workers)
+    fields |= dict(out=out, distribution=distribution)
+    fields |= dict(tracked=tuple(n.strip() for n in tracked.split(",")))
+    command = evaluation_command(fields)
+    # refuses a bad request here, before the progress bar: one line on bad input
+    req = EvaluationRequest(
+        **fields, scheduler=scheduler, resume=resume, grid=cells, command=command
+    )
+    check_out(out)
+    t0 = time.perf_counter()
+    bar = StartedProgress("episodes", total)  # appears once the output folder is checked
+    try:
+        df = run_grid(req, bar.update) if cells else run_evaluation(req, bar.update)
+    finally:
+        bar.close()
     wall = time.perf_counter() - t0
     typer.echo((out / ("recommendation.md" if cells else "comparison.md")).read_text())
     if cells:

@@ -8,6 +8,7 @@ ship in the pybullet wheel (listed here from the data directory; no simulation i
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from functools import lru_cache
 from pathlib import Path
 
@@ -29,6 +30,36 @@ def trackable_points(body: str, forearm: bool) -> tuple[str, ...]:
     """The points of ``body`` that lie on a body (the elbow needs the forearm capsule)."""
     pts = BODY_POINTS[body]
     return pts if (forearm or body == "whole_arm") else tuple(p for p in pts if p != "elbow")
+
+
+class TrackedPointsError(ValueError):
+    """``human.tracked_points`` breaks :func:`check_tracked_points`: ``problem`` is
+    ``"no_body"`` (``point`` lies on no body), ``"twice"`` or ``"no_hand"``."""
+
+    def __init__(self, message: str, problem: str, point: str = "") -> None:
+        super().__init__(message)
+        self.problem, self.point = problem, point
+
+
+def check_tracked_points(points: Sequence[str], body: str, forearm: bool) -> None:
+    """The rule of ``human.tracked_points``: every point on a body of ``body``, none
+    listed twice, the hand among them (the controllers' TCP law reads it)."""
+    valid = trackable_points(body, forearm)
+    for p in points:
+        if p not in valid:
+            raise TrackedPointsError(
+                f"human.tracked_points: {p!r} has no body on human.body = {body!r}"
+                f"{'' if forearm else ' without the forearm'} (valid: {', '.join(valid)})",
+                "no_body",
+                p,
+            )
+    if len(set(points)) != len(points):
+        raise TrackedPointsError("human.tracked_points: a point is listed twice", "twice")
+    if "hand" not in points:
+        raise TrackedPointsError(
+            "human.tracked_points must include 'hand' (the controllers' TCP law reads it)",
+            "no_hand",
+        )
 
 
 class _P(BaseModel):

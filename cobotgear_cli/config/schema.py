@@ -15,7 +15,7 @@ from cobotgear_cli.config.human_body import (
     BODY_POINTS,
     MocapConfig,
     WholeArmConfig,
-    trackable_points,
+    check_tracked_points,
 )
 from cobotgear_cli.config.tracker import TrackerConfig
 from cobotgear_cli.config.vectors import Vec3, finite_vec, hand_vec
@@ -248,20 +248,7 @@ class HumanConfig(_Model):
         return self
 
     def _check_tracked(self) -> None:
-        valid = trackable_points(self.body, self.forearm)
-        for p in self.tracked_points:
-            if p not in valid:
-                raise ValueError(
-                    f"human.tracked_points: {p!r} has no body on human.body = {self.body!r}"
-                    f"{'' if self.forearm else ' without the forearm'} "
-                    f"(valid: {', '.join(valid)})"
-                )
-        if len(set(self.tracked_points)) != len(self.tracked_points):
-            raise ValueError("human.tracked_points: a point is listed twice")
-        if "hand" not in self.tracked_points:
-            raise ValueError(
-                "human.tracked_points must include 'hand' (the controllers' TCP law reads it)"
-            )
+        check_tracked_points(self.tracked_points, self.body, self.forearm)
 
     def scenarios(self) -> tuple[Placement, ...]:
         if self.position is not None:

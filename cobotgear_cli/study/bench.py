@@ -238,6 +238,7 @@ def bench_evaluation(episodes: int = 12, pairs: int = 3) -> EvaluationBench:
     alternated ``pairs`` times; the speedup is the median of the pairs' ratios, so that a
     burst of other load hits one pair, not the result."""
     from cobotgear_cli.study.evaluate import evaluate
+    from cobotgear_cli.study.request import EvaluationRequest
 
     ratios, r1s, r2s = [], [], []
     shares: dict[int, list[float]] = {1: [], 2: []}
@@ -248,7 +249,8 @@ def bench_evaluation(episodes: int = 12, pairs: int = 3) -> EvaluationBench:
             for workers in (1, 2):
                 cpu0, t0 = _cpu_s(), time.perf_counter()
                 out = Path(tmp) / f"{k}-{workers}"
-                evaluate("triangle", episodes, ("cobotgear",), out, seed=11, workers=workers)
+                ask = dict(task="triangle", episodes=episodes, controllers=("cobotgear",))
+                evaluate(EvaluationRequest(**ask, out=out, seed=11, workers=workers))
                 wall = time.perf_counter() - t0
                 rate[workers] = episodes / wall
                 _reap_workers()  # their CPU time counts once they are waited for

@@ -1,13 +1,14 @@
-"""One (episode, controller) job: its config, its identity and its evaluation row (the
-columns of ``evaluation.csv``), and the task's baseline time without the human."""
+"""The jobs of an evaluation: one (episode, controller) simulation (its config, its
+identity and its evaluation row, the columns of ``evaluation.csv``) and the task's
+baseline time without the human; :class:`EpisodeJob` and :class:`BaselineJob` run them."""
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, Protocol
 
-import pandas as pd
-
-from cobotgear_cli.analysis.comparison import MODES, rms_jerk
+from cobotgear_cli.analysis.comparison import rms_jerk
+from cobotgear_cli.analysis.metrics import MODE_TIME_COLUMNS
 from cobotgear_cli.config import ExperimentConfig, load_config
 from cobotgear_cli.study.episodes import Episode
 from cobotgear_cli.study.identity import config_hash
@@ -31,7 +32,7 @@ EVAL_COLUMNS = [
     "rms_jerk_mps3",
     "free_drive_entries",
     "protective_stops",
-    *[f"time_{m}_s" for m in MODES],
+    *MODE_TIME_COLUMNS,
     "worst_case",
     "episode_kind",
     "config_hash",
@@ -55,8 +56,6 @@ def run_episode(ep: Episode) -> dict[str, object]:
     spec = RunSpec(f"ep{ep.episode}", ep.task, sc, cfg, ep.seed, config_hash(cfg, ep.seed, sc))
     res = simulate_run(spec, "evaluate")
     s = res.summary
-    modes = pd.Series(res.outcome.tick_modes).value_counts()
-    period = cfg.sim.steps_per_tick / cfg.sim.physics_hz
     row: dict[str, object] = {
         "episode": ep.episode,
         "controller": ep.controller,
@@ -76,8 +75,8 @@ def run_episode(ep: Episode) -> dict[str, object]:
         "free_drive_entries": s.free_drive_entries,
         "protective_stops": s.protective_stops,
     }
-    for m in MODES:
-        row[f"time_{m}_s"] = round(float(modes.get(m, 0)) * period, 6)
+    for col in MODE_TIME_COLUMNS:
+        row[col] = round(getattr(s, col), 6)
     row["worst_case"] = ep.worst_case
     row["episode_kind"] = ep.kind
     row["config_hash"] = spec.config_hash
@@ -90,3 +89,52 @@ def baseline_time(task: str, cell: tuple[tuple[str, Any], ...] = ()) -> float:
     cfg = load_config(task, values={**dict(cell), "controller.kind": "none"})
     spec = RunSpec("baseline", task, cfg.human.scenarios()[0], cfg, 0)
     return simulate_baseline(spec).summary.task_time_s
+
+
+class CellRows(Protocol):
+    """Where the results of one cell's jobs go (``study/evaluate.py``)."""
+
+    base: float
+
+    def add(self, job: Episode, row: dict[str, object]) -> None: ...
+
+
+@dataclass(frozen=True, slots=True)
+class EpisodeJob:
+    """One (episode, controller) simulation of cell number ``cell``: its evaluation row."""
+
+    cell: int
+    episode: Episode
+
+    def run(self) -> dict[str, object]:
+        return run_episode(self.episode)
+
+    def record(self, rows: CellRows, result: Any) -> int:
+        """Keep the row; one episode done."""
+        rows.add(self.episode, result)
+        return 1
+
+
+@dataclass(frozen=True, slots=True)
+class BaselineJob:
+    """The task time without the human in cell number ``cell`` (its overrides ``values``)."""
+
+    cell: int
+    task: str
+    values: tuple[tuple[str, Any], ...] = ()
+
+    def run(self) -> float:
+        return baseline_time(self.task, self.values)
+
+    def record(self, rows: CellRows, result: Any) -> int:
+        """Keep the cell's overhead reference; no episode done."""
+        rows.base = result
+        return 0
+
+
+Job = EpisodeJob | BaselineJob
+
+
+def run_job(job: Job) -> dict[str, object] | float:
+    """What a worker runs (a module-level function, so that it pickles)."""
+    return job.run()

@@ -16,21 +16,18 @@ same episode everywhere. Two distributions:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
-from cobotgear_cli.config.human_body import TRACKABLE_POINTS
-from cobotgear_cli.errors import ConfigError
-
 #: Share of worst-case (ISO 13855) episodes of the legacy distribution.
 WORST_CASE_SHARE = 0.2
-#: The distributions ``evaluate --distribution`` takes; the first is the default.
+#: The episode distributions of an evaluation; the first is the default.
 DISTRIBUTIONS = ("crossing", "legacy")
 DEFAULT_DISTRIBUTION = DISTRIBUTIONS[0]
 
 
-#: the points every episode tracks unless ``--tracked`` says otherwise (the paper's setup)
+#: the points every episode tracks unless the request says otherwise (the paper's setup)
 DEFAULT_TRACKED: tuple[str, ...] = ("hand",)
 
 
@@ -65,34 +62,10 @@ class Episode:
         return {**dict(self.values), **dict(self.cell), "controller.kind": self.controller}
 
 
-def check_distribution(distribution: str) -> None:
-    if distribution not in DISTRIBUTIONS:
-        raise ConfigError(
-            f"evaluation distribution {distribution!r}: choose {' or '.join(DISTRIBUTIONS)}"
-        )
-
-
-def check_tracked(text: str) -> tuple[str, ...]:
-    """``--tracked`` as point names (ConfigError on an unknown, repeated or missing hand)."""
-    names = tuple(n.strip() for n in text.split(","))
-    for n in names:
-        if n not in TRACKABLE_POINTS:
-            raise ConfigError(
-                f"--tracked {n!r} is not a trackable point; choose from "
-                f"{', '.join(TRACKABLE_POINTS)}"
-            )
-    if len(set(names)) != len(names):
-        raise ConfigError(f"--tracked {text!r}: a point is listed twice")
-    if "hand" not in names:
-        raise ConfigError("--tracked must include hand (the controllers' TCP law reads it)")
-    return names
-
-
 def episode_values(
     task: str, seed: int, distribution: str = DEFAULT_DISTRIBUTION
 ) -> tuple[tuple[tuple[str, Any], ...], bool, str]:
     """One episode of ``distribution``: (overrides, worst case?, kind)."""
-    check_distribution(distribution)
     if distribution == "legacy":
         values, worst = legacy_values(task, seed)
         return values, worst, "legacy"
@@ -136,25 +109,31 @@ def legacy_values(task: str, seed: int) -> tuple[tuple[tuple[str, Any], ...], bo
     return tuple(values), worst
 
 
+class EpisodeDraw(Protocol):
+    """What the episodes depend on (an ``EvaluationRequest``, ``study/request.py``)."""
+
+    task: str
+    episodes: int
+    controllers: tuple[str, ...]
+    seed: int
+    distribution: str
+    tracked: tuple[str, ...]
+
+
 def episode_jobs(
-    task: str,
-    episodes: int,
-    controllers: tuple[str, ...],
-    seed: int,
-    cell: tuple[tuple[str, Any], ...] = (),
-    distribution: str = DEFAULT_DISTRIBUTION,
-    tracked: tuple[str, ...] = DEFAULT_TRACKED,
+    req: EpisodeDraw, cell: tuple[tuple[str, Any], ...] = (), episodes: int | None = None
 ) -> list[Episode]:
-    """Every (episode, controller) job, in (episode, controller) order; ``cell`` (a grid
-    cell's overrides) is the same for all of them, so the episodes stay paired across cells.
-    ``tracked`` sets ``human.tracked_points`` in every episode (the paper's hand alone adds
-    no override, so those episodes and their hashes are the plain ones)."""
+    """Every (episode, controller) job of ``req`` (its first ``episodes`` episodes), in
+    (episode, controller) order; ``cell`` (a grid cell's overrides) is the same for all of
+    them, so the episodes stay paired across cells. ``req.tracked`` sets
+    ``human.tracked_points`` in every episode (the paper's hand alone adds no override, so
+    those episodes and their hashes are the plain ones)."""
     jobs = []
-    for i in range(episodes):
-        es = episode_seed(seed, i)
-        values, worst, kind = episode_values(task, es, distribution)
-        if tuple(tracked) != DEFAULT_TRACKED:
-            values = (*values, ("human.tracked_points", list(tracked)))
-        for c in controllers:
-            jobs.append(Episode(task, i, c, es, values, worst, cell, kind))
+    for i in range(req.episodes if episodes is None else episodes):
+        es = episode_seed(req.seed, i)
+        values, worst, kind = episode_values(req.task, es, req.distribution)
+        if tuple(req.tracked) != DEFAULT_TRACKED:
+            values = (*values, ("human.tracked_points", list(req.tracked)))
+        for c in req.controllers:
+            jobs.append(Episode(req.task, i, c, es, values, worst, cell, kind))
     return jobs

@@ -18,7 +18,7 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from typing import TypeVar
 
-from cobotgear_cli.errors import ConfigError
+from cobotgear_cli.errors import ConfigError, Key, RequestError
 
 J = TypeVar("J")
 R = TypeVar("R")
@@ -27,13 +27,17 @@ R = TypeVar("R")
 DASK_CONNECT_TIMEOUT_S = 3.0
 _ADDRESS = re.compile(r"^(tcp|tls)://[A-Za-z0-9_.\-]+:(\d{1,5})$")
 _PR_SET_PDEATHSIG = 1
+SCHEDULER = Key("scheduler")
 
 
 def check_scheduler(address: str) -> None:
-    """ConfigError unless ``address`` reads ``tcp://HOST:PORT`` (or ``tls://``)."""
+    """RequestError (key ``scheduler``) unless ``address`` reads ``tcp://HOST:PORT`` (or
+    ``tls://``)."""
     m = _ADDRESS.match(address)
     if m is None or not 1 <= int(m.group(2)) <= 65535:
-        raise ConfigError(f"--scheduler {address!r}: expected a Dask address tcp://HOST:PORT")
+        raise RequestError(
+            "scheduler", SCHEDULER, f" {address!r}: expected a Dask address tcp://HOST:PORT"
+        )
 
 
 def die_with_parent(parent_pid: int) -> None:
@@ -80,7 +84,8 @@ def run_ordered(
 
 
 def _dask(fn: Callable[[J], R], jobs: Sequence[J], scheduler: str) -> Iterator[tuple[J, R]]:
-    check_scheduler(scheduler)
+    """The jobs on the Dask scheduler at ``scheduler`` (an address :func:`check_scheduler`
+    accepted)."""
     try:
         from dask.distributed import Client
     except ImportError:
@@ -90,9 +95,11 @@ def _dask(fn: Callable[[J], R], jobs: Sequence[J], scheduler: str) -> Iterator[t
     try:
         client = Client(scheduler, timeout=DASK_CONNECT_TIMEOUT_S)
     except (OSError, TimeoutError) as exc:
-        raise ConfigError(
-            f"--scheduler {scheduler}: no Dask scheduler answered within "
-            f"{DASK_CONNECT_TIMEOUT_S:g} s ({type(exc).__name__})"
+        raise RequestError(
+            "scheduler",
+            SCHEDULER,
+            f" {scheduler}: no Dask scheduler answered within "
+            f"{DASK_CONNECT_TIMEOUT_S:g} s ({type(exc).__name__})",
         ) from None
     with client:
         futures = client.map(fn, list(jobs), pure=False)

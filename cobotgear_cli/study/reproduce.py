@@ -54,7 +54,9 @@ from cobotgear_cli.study.ablation import run_ablation
 from cobotgear_cli.study.evaluate import evaluate
 from cobotgear_cli.study.faults import run_faults
 from cobotgear_cli.study.geometry import write_geometry
-from cobotgear_cli.study.grid import Grid, run_grid
+from cobotgear_cli.study.grid import run_grid
+from cobotgear_cli.study.grid_spec import Grid
+from cobotgear_cli.study.request import EvaluationRequest
 from cobotgear_cli.study.runs import plan
 from cobotgear_cli.study.section3 import TASKS, Progress, run_plan, section3_claims
 
@@ -109,9 +111,10 @@ def _grid(out: Path, workers: int, progress: Progress | None) -> pd.DataFrame:
         if progress:
             progress("grid", done, total)
 
-    return run_grid(
-        "triangle", GRID_EPISODES, GRID_CONTROLLERS, GRID, out, workers=workers, progress=tick
+    req = EvaluationRequest(
+        "triangle", GRID_EPISODES, GRID_CONTROLLERS, out, workers=workers, grid=GRID
     )
+    return run_grid(req, tick)
 
 
 def long_evaluations(out: Path) -> tuple[str, ...]:
@@ -151,9 +154,8 @@ def run_reproduce(
         fault_md = faults_markdown(run_faults(out / "faults", workers))
         if progress:
             progress("evaluation", 0, 1)
-        df_eval = evaluate(
-            "triangle", EVAL_EPISODES, CONTROLLER_NAMES, out / "evaluation", seed=0, workers=workers
-        )
+        ask = dict(task="triangle", episodes=EVAL_EPISODES, controllers=CONTROLLER_NAMES)
+        df_eval = evaluate(EvaluationRequest(**ask, out=out / "evaluation", workers=workers))
         eval_md = comparison_markdown(comparison(df_eval))
         grid_md = grid_markdown(_grid(out / "grid", workers, progress), GRID.keys)
     for d in ("sweep-theta_obs", "sweep-d_at", *tasks):

@@ -14,6 +14,7 @@ import pytest
 from cobotgear_cli.sim import loop
 from cobotgear_cli.study.episode_run import run_episode
 from cobotgear_cli.study.episodes import episode_jobs
+from cobotgear_cli.study.request import EvaluationRequest
 
 #: an intercept aimed at the TCP with robot-moving contacts
 EPISODE = 2
@@ -21,7 +22,7 @@ EPISODE = 2
 
 @pytest.fixture(scope="module")
 def job():
-    jobs = [j for j in episode_jobs("triangle", EPISODE + 1, ("cobotgear",), 0)]
+    jobs = [j for j in episode_jobs(EvaluationRequest("triangle", EPISODE + 1, ("cobotgear",)))]
     return jobs[EPISODE]
 
 

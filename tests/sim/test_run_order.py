@@ -18,6 +18,7 @@ import pytest
 from cobotgear_cli.sim import setup
 from cobotgear_cli.study.episode_run import episode_config, run_episode
 from cobotgear_cli.study.episodes import episode_jobs
+from cobotgear_cli.study.request import EvaluationRequest
 
 #: a mocap episode whose contacts are chaotic enough to show a different solve order
 PROBE, BEFORE = 101, 100
@@ -27,7 +28,9 @@ PROBE, BEFORE = 101, 100
 def jobs():
     want = {PROBE, BEFORE}
     return {
-        j.episode: j for j in episode_jobs("triangle", PROBE + 1, ("none",), 0) if j.episode in want
+        j.episode: j
+        for j in episode_jobs(EvaluationRequest("triangle", PROBE + 1, ("none",)))
+        if j.episode in want
     }
 
 

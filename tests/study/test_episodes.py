@@ -27,6 +27,7 @@ from cobotgear_cli.study.crossing import (
 )
 from cobotgear_cli.study.episodes import Episode, episode_jobs, episode_seed, episode_values
 from cobotgear_cli.study.nominal import nominal_path
+from cobotgear_cli.study.request import EvaluationRequest
 
 DATA = Path(__file__).parent / "data" / "legacy_episodes.json"
 SEEDS = [episode_seed(0, i) for i in range(120)]
@@ -172,7 +173,7 @@ def test_mix_shares(draws):
 
 
 def test_pairing_and_reproducibility():
-    jobs = episode_jobs("triangle", 3, ("none", "cobotgear", "apf"), seed=7)
+    jobs = episode_jobs(EvaluationRequest("triangle", 3, ("none", "cobotgear", "apf"), seed=7))
     by_ep: dict[int, list[Episode]] = {}
     for j in jobs:
         by_ep.setdefault(j.episode, []).append(j)
@@ -181,9 +182,9 @@ def test_pairing_and_reproducibility():
         assert len({g.seed for g in group}) == 1
         over = [{k: v for k, v in g.overrides().items() if k != "controller.kind"} for g in group]
         assert all(o == over[0] for o in over)
-    again = episode_jobs("triangle", 3, ("none",), seed=7)
+    again = episode_jobs(EvaluationRequest("triangle", 3, ("none",), seed=7))
     assert [j.values for j in again] == [by_ep[i][0].values for i in range(3)]
-    other = episode_jobs("triangle", 3, ("none",), seed=8)  # negative control
+    other = episode_jobs(EvaluationRequest("triangle", 3, ("none",), seed=8))  # negative control
     assert [j.values for j in other] != [j.values for j in again]
 
 

@@ -8,9 +8,15 @@ import pytest
 from cobotgear_cli.analysis.comparison import wilson
 from cobotgear_cli.errors import Interrupted
 from cobotgear_cli.study.episodes import episode_seed, episode_values
-from cobotgear_cli.study.evaluate import evaluate
+from cobotgear_cli.study.evaluate import evaluate as run_evaluate
+from cobotgear_cli.study.request import EvaluationRequest
 
 CTRLS = ("none", "cobotgear")
+
+
+def evaluate(*args, progress=None, **kwargs):
+    """One evaluation of the request these fields make (``progress`` is not one)."""
+    return run_evaluate(EvaluationRequest(*args, **kwargs), progress)
 
 
 def test_pairing_every_controller_sees_the_same_human(tmp_path):

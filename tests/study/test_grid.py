@@ -2,15 +2,21 @@
 
 import pytest
 
-from cobotgear_cli.errors import ConfigError
-from cobotgear_cli.study.grid import (
+from cobotgear_cli.cli.flags import message
+from cobotgear_cli.errors import ConfigError, RequestError
+from cobotgear_cli.study.grid_spec import (
     MAX_CELLS,
     Grid,
-    check_grid,
     grid_keys,
     parse_grid,
     split_values,
 )
+from cobotgear_cli.study.request import EvaluationRequest
+
+
+def check_grid(task, episodes, controllers, grid):
+    """The request of an evaluation over ``grid``, which validates itself when made."""
+    return EvaluationRequest(task, episodes, controllers, grid=grid)
 
 
 def test_cartesian_product_last_key_fastest_and_readable_ids():
@@ -77,7 +83,7 @@ def test_cell_limit_is_exactly_max_cells():
 def test_parse_refusals_name_the_key(items, needle):
     with pytest.raises(ConfigError) as exc:
         parse_grid(items)
-    assert needle in str(exc.value)
+    assert needle in message(exc.value)  # as the CLI words it
 
 
 def test_cell_values_are_validated_like_the_config():
@@ -87,8 +93,9 @@ def test_cell_values_are_validated_like_the_config():
         ("controller.d_at=0.05,0.2", "must be greater than d_act"),
         ("controller.theta_obs_deg=45,200", "theta_obs_deg"),
     ]:
-        with pytest.raises(ConfigError) as exc:
+        with pytest.raises(RequestError) as exc:
             check_grid("triangle", 1, ("none",), parse_grid([bad]))
-        assert "--grid cell c" in str(exc.value) and needle in str(exc.value)
+        assert exc.value.key == "grid"
+        assert "--grid cell c" in message(exc.value) and needle in str(exc.value)
     with pytest.raises(ConfigError, match="choose from"):
         check_grid("triangle", 1, ("nope",), parse_grid(["controller.d_at=0.15"]))

@@ -27,18 +27,6 @@ from cobotgear_cli.study.runs import execute, plan
 FAMILY_XS = (-0.05, -0.025, 0.0, 0.025, 0.05)
 #: How many surrogate winners are re-checked in PyBullet.
 PYBULLET_TOP = 5
-#: The keys the search varies (the rest of [controller] stays as configured).
-SEARCHED = (
-    "type_hysteresis_deg",
-    "k_ca1",
-    "k_ca2",
-    "k_ca3",
-    "k_pc2",
-    "blend_length_m",
-    "blend",
-    "tau_per_m",
-    "tanh_form",
-)
 
 
 def search_placements(cfg: ExperimentConfig) -> list[CalibrationPlacement]:
@@ -74,8 +62,8 @@ def run_calibration(candidates: int, seed: int, out: Path, workers: int) -> None
         cfg.task.goal,
         candidates,
         seed,
-        workers,
-        cfg.sim.control_period_s,
+        workers=workers,
+        period_s=cfg.sim.control_period_s,
     )
     rows = [{"failures": c.failures, "penalty": c.score, **c.gains} for c in ranked]
     # the gains are the search's inputs: written exactly, not at the 1e-6 of measurements

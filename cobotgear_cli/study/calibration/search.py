@@ -127,6 +127,7 @@ def random_search(
     goal: tuple[float, float, float],
     n: int,
     seed: int,
+    *,
     workers: int = 2,
     period_s: float = 0.1,
     starts: tuple[dict[str, float | str], ...] = (),

@@ -1,0 +1,50 @@
+"""The options that set each request key, so that a refusal from below the CLI
+(:class:`RequestError`, naming a key) reads in the user's terms, and the command line that
+an evaluation records in its ``run.json``."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from cobotgear_cli.errors import CobotGearError, RequestError
+from cobotgear_cli.study.episodes import DEFAULT_DISTRIBUTION, DEFAULT_TRACKED
+
+#: The option of each request field or config key that ``evaluate`` sets from one.
+FLAGS = {
+    "task": "--task",
+    "episodes": "--episodes",
+    "controllers": "--controllers",
+    "seed": "--seed",
+    "workers": "--workers",
+    "out": "--out",
+    "scheduler": "--scheduler",
+    "resume": "--resume",
+    "grid": "--grid",
+    "distribution": "--distribution",
+    "human.tracked_points": "--tracked",
+}
+
+
+def flag(key: str) -> str:
+    """The option that sets ``key`` (the key itself when no option does)."""
+    return FLAGS.get(key, key)
+
+
+def message(exc: CobotGearError) -> str:
+    """The error's one line, its keys named by their options."""
+    return exc.worded(flag) if isinstance(exc, RequestError) else str(exc)
+
+
+def evaluation_command(fields: Mapping[str, Any]) -> str:
+    """The ``cobotgear evaluate`` command line of these request fields (task, episodes,
+    controllers, seed, workers, out, distribution, tracked)."""
+    words = ["cobotgear evaluate"]
+    for key in ("task", "episodes", "controllers", "seed", "workers", "out"):
+        value = fields[key]
+        words.append(f"{flag(key)} {','.join(value) if key == 'controllers' else value}")
+    if fields["distribution"] != DEFAULT_DISTRIBUTION:
+        words.append(f"{flag('distribution')} {fields['distribution']}")
+    if tuple(fields["tracked"]) != DEFAULT_TRACKED:
+        words.append(f"{flag('human.tracked_points')} {','.join(fields['tracked'])}")
+    return " ".join(words)

@@ -1,0 +1,155 @@
+"""What ``cobotgear evaluate`` (and ``bench``, ``reproduce``) ask of an evaluation: one
+frozen :class:`EvaluationRequest`, validated once, when it is made, before anything is
+locked, written or shown. Its refusals are :class:`RequestError` naming the request field
+or config key (``episodes``, ``controllers``, ``human.tracked_points``, ``grid``, ...)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from cobotgear_cli.config import load_config
+from cobotgear_cli.config.human_body import (
+    TRACKABLE_POINTS,
+    TrackedPointsError,
+    check_tracked_points,
+)
+from cobotgear_cli.config.loading import with_values
+from cobotgear_cli.controller.registry import CONTROLLER_NAMES
+from cobotgear_cli.errors import ConfigError, Key, RequestError
+from cobotgear_cli.sim.setup import human_motion
+from cobotgear_cli.study.episode_run import episode_config
+from cobotgear_cli.study.episodes import (
+    DEFAULT_DISTRIBUTION,
+    DEFAULT_TRACKED,
+    DISTRIBUTIONS,
+    episode_jobs,
+)
+from cobotgear_cli.study.executor import check_scheduler
+from cobotgear_cli.study.grid_spec import Grid
+
+TASKS = ("triangle", "pick-and-place")
+TRACKED = Key("human.tracked_points")
+
+#: One evaluation of a request: its output directory and its grid cell's overrides.
+CellTarget = tuple[Path, tuple[tuple[str, Any], ...]]
+
+
+@dataclass(frozen=True, slots=True)
+class EvaluationRequest:
+    """Paired episodes of ``distribution`` for every controller, in one folder ``out`` or,
+    with ``grid``, in one folder per cell under ``out/cells``. ``tracked`` is every
+    episode's ``human.tracked_points``; ``report`` draws a plain evaluation's figures;
+    ``command`` is the command line recorded in ``run.json`` (None: not run from one)."""
+
+    task: str = "triangle"
+    episodes: int = 20
+    controllers: tuple[str, ...] = CONTROLLER_NAMES
+    out: Path = Path("results/evaluation")
+    seed: int = 0
+    workers: int = 1
+    scheduler: str | None = None
+    resume: bool = False
+    distribution: str = DEFAULT_DISTRIBUTION
+    tracked: tuple[str, ...] = DEFAULT_TRACKED
+    grid: Grid | None = None
+    report: bool = True
+    command: str | None = None
+
+    def __post_init__(self) -> None:
+        _check_fields(self)
+        _check_cells(self)
+        for _out, cell in self.cells():
+            _check_first_episode(self, cell)
+
+    def cells(self) -> list[CellTarget]:
+        """Where each evaluation goes, with its cell's overrides (one, empty, without grid)."""
+        if self.grid is None:
+            return [(self.out, ())]
+        return [(self.out / "cells" / c.cell_id, c.values) for c in self.grid.cells()]
+
+    @property
+    def runs(self) -> int:
+        """The (episode, controller) simulations asked for, over every cell."""
+        return self.episodes * len(self.controllers) * (self.grid.size if self.grid else 1)
+
+
+def _check_fields(req: EvaluationRequest) -> None:
+    if req.task not in TASKS:
+        raise RequestError("task", f"evaluation task {req.task!r}: choose {' or '.join(TASKS)}")
+    names = req.controllers
+    bad = [c for c in names if c not in CONTROLLER_NAMES]
+    if bad or not names:
+        raise RequestError(
+            "controllers",
+            f"evaluation controllers: unknown {bad}; choose from {', '.join(CONTROLLER_NAMES)}",
+        )
+    twice = sorted({c for c in names if names.count(c) > 1})
+    if twice:
+        raise RequestError("controllers", f"evaluation controllers: {', '.join(twice)} given twice")
+    if req.episodes < 1:
+        raise RequestError("episodes", "evaluation episodes: must be at least 1")
+    if req.distribution not in DISTRIBUTIONS:
+        raise RequestError(
+            "distribution",
+            f"evaluation distribution {req.distribution!r}: choose {' or '.join(DISTRIBUTIONS)}",
+        )
+    _check_tracked(req.tracked)
+    if req.scheduler:
+        check_scheduler(req.scheduler)
+
+
+def _check_tracked(points: tuple[str, ...]) -> None:
+    """The tracked-points rule of the config (any body: every trackable point)."""
+    try:
+        check_tracked_points(points, "whole_arm", True)
+    except TrackedPointsError as exc:
+        if exc.problem == "no_body":
+            raise RequestError(
+                TRACKED,
+                TRACKED,
+                f" {exc.point!r} is not a trackable point; choose from "
+                f"{', '.join(TRACKABLE_POINTS)}",
+            ) from None
+        if exc.problem == "twice":
+            raise RequestError(
+                TRACKED, TRACKED, f" {','.join(points)!r}: a point is listed twice"
+            ) from None
+        raise RequestError(
+            TRACKED, TRACKED, " must include hand (the controllers' TCP law reads it)"
+        ) from None
+
+
+def _check_cells(req: EvaluationRequest) -> None:
+    """Every grid cell's config, before any simulation (the error names the cell)."""
+    if req.grid is None:
+        return
+    base = load_config(req.task)
+    for cell in req.grid.cells():
+        try:
+            with_values(base, dict(cell.values))
+        except ConfigError as exc:
+            raise RequestError("grid", Key("grid"), f" cell {cell.cell_id}: {exc}") from None
+
+
+def _check_first_episode(req: EvaluationRequest, cell: tuple[tuple[str, Any], ...]) -> None:
+    """The first episode's config and human motion in ``cell``, for every controller; the
+    tracked points must lie on that episode's human body."""
+    first = episode_jobs(req, cell, episodes=1)
+    if req.tracked != DEFAULT_TRACKED:
+        values = {k: v for k, v in first[0].overrides().items() if k != TRACKED}
+        human = load_config(req.task, values=values).human
+        try:
+            check_tracked_points(req.tracked, human.body, human.forearm)
+        except TrackedPointsError as exc:
+            raise RequestError(
+                TRACKED,
+                TRACKED,
+                f" {','.join(req.tracked)} with ",
+                Key("distribution"),
+                f" {req.distribution}: {exc}",
+            ) from None
+    for job in first:
+        cfg = episode_config(job)
+        human_motion(cfg, cfg.human.scenarios()[0], job.seed)
