@@ -6,7 +6,17 @@ from collections.abc import Callable
 
 
 class CobotGearError(Exception):
-    """Base class of every error the tool raises on purpose."""
+    """Base class of every error the tool raises on purpose. Its message is ``parts``
+    joined; a :class:`Key` part names a request field or config key, which a caller may
+    word its own way (:meth:`worded`: the CLI writes the option that sets it)."""
+
+    def __init__(self, *parts: str) -> None:
+        super().__init__("".join(parts))
+        self.parts = parts
+
+    def worded(self, name: Callable[[str], str]) -> str:
+        """The message with every :class:`Key` part written as ``name(key)``."""
+        return "".join(name(str(p)) if isinstance(p, Key) else p for p in self.parts)
 
 
 class ConfigError(CobotGearError):
@@ -35,17 +45,12 @@ class Key(str):
 
 
 class RequestError(ConfigError):
-    """A value of a request is invalid. ``key`` names it (a request field or a dotted
-    config key); the message is ``parts`` joined, where each :class:`Key` part is a key
-    that a caller may word its own way (:meth:`worded`)."""
+    """A value of a request is invalid; ``key`` names it (a request field or a dotted
+    config key)."""
 
     def __init__(self, key: str, *parts: str) -> None:
-        super().__init__("".join(parts))
-        self.key, self.parts = key, parts
+        super().__init__(*parts)
+        self.key = key
 
     def __reduce__(self) -> tuple[type, tuple[str, ...]]:  # keep the key across processes
         return (type(self), (self.key, *self.parts))
-
-    def worded(self, name: Callable[[str], str]) -> str:
-        """The message with every :class:`Key` part written as ``name(key)``."""
-        return "".join(name(str(p)) if isinstance(p, Key) else p for p in self.parts)

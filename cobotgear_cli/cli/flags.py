@@ -1,5 +1,5 @@
-"""The options that set each request key, so that a refusal from below the CLI
-(:class:`RequestError`, naming a key) reads in the user's terms, and the command line that
+"""The option that sets each request key, so that an error from below the CLI whose
+message names a key (``errors.Key``) reads in the user's terms, and the command line that
 an evaluation records in its ``run.json``."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from cobotgear_cli.errors import CobotGearError, RequestError
+from cobotgear_cli.errors import CobotGearError
 from cobotgear_cli.study.episodes import DEFAULT_DISTRIBUTION, DEFAULT_TRACKED
 
 #: The option of each request field or config key that ``evaluate`` sets from one.
@@ -33,7 +33,7 @@ def flag(key: str) -> str:
 
 def message(exc: CobotGearError) -> str:
     """The error's one line, its keys named by their options."""
-    return exc.worded(flag) if isinstance(exc, RequestError) else str(exc)
+    return exc.worded(flag)
 
 
 def evaluation_command(fields: Mapping[str, Any]) -> str:

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -121,6 +122,32 @@ def _experiment(req: ExperimentRequest, workers_max: int) -> None:
         )
 
 
+def _request(
+    name: str,
+    config: Path | None,
+    sets: list[str] | None,
+    seed: int | None,
+    out: Path | None,
+    workers: int,
+    resume: bool,
+    values: dict[str, Any],
+) -> ExperimentRequest:
+    """The request of ``run NAME`` (``sweep`` adds its parameter and values) from the
+    options both commands share."""
+    from cobotgear_cli.study.experiment import ExperimentRequest
+
+    return ExperimentRequest(
+        name=name,
+        config_path=config,
+        sets=tuple(sets or ()),
+        values=values,
+        seed=seed,
+        out=out,
+        workers=workers,
+        resume=resume,
+    )
+
+
 def _run_command(name: str, doc: str):
     @boundary
     def command(
@@ -134,18 +161,9 @@ def _run_command(name: str, doc: str):
         resume: ResumeOpt = False,
         controller: ControllerOpt = None,
     ) -> None:
-        from cobotgear_cli.study.experiment import ExperimentRequest as Request
-
         _experiment(
-            Request(
-                name=name,
-                config_path=config,
-                sets=tuple(set_ or ()),
-                values=flag_values(render, controller),
-                seed=seed,
-                out=out,
-                workers=workers,
-                resume=resume,
+            _request(
+                name, config, set_, seed, out, workers, resume, flag_values(render, controller)
             ),
             workers_max,
         )
@@ -170,23 +188,10 @@ def sweep(
     controller: ControllerOpt = None,
 ) -> None:
     """Experiments 1 and 2: sweep theta_OBS (deg) or d_AT (m) over both hand placements."""
-    from cobotgear_cli.study.experiment import ExperimentRequest as Request
-
-    _experiment(
-        Request(
-            name="point-to-point",
-            config_path=config,
-            sets=tuple(set_ or ()),
-            values=flag_values(False, controller),
-            seed=seed,
-            out=out,
-            sweep=param,
-            sweep_values=parse_values(values),
-            workers=workers,
-            resume=resume,
-        ),
-        workers_max,
+    req = _request(
+        "point-to-point", config, set_, seed, out, workers, resume, flag_values(False, controller)
     )
+    _experiment(replace(req, sweep=param, sweep_values=parse_values(values)), workers_max)
 
 
 @boundary

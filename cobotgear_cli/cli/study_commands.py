@@ -189,7 +189,8 @@ def calibrate(
     check_out(out)
     workers = cap_workers(workers, workers_max)
     with progress("calibrate", None):
-        run_calibration(candidates=candidates, seed=seed, out=out, workers=workers)
+        command = f"cobotgear calibrate --candidates {candidates} --seed {seed}"
+        run_calibration(candidates, seed, out, workers, command)
 
 
 @boundary

@@ -69,7 +69,7 @@ ISO_13855_SPEEDS = (1.6, 2.0)
 #: an episode's contact is not a near-certainty for every controller.
 MAX_REACHES = 3
 #: Longest hand travel from the rest position, m: a step in and a full arm (the scripted
-#: body follows the hand, docs/interpretation.md W3); farther targets are skipped.
+#: shoulder, head and torso follow the hand by fixed offsets); farther targets are skipped.
 MAX_REACH_M = 1.1
 #: Peak speed of the ordinary reaches, m/s (ISO 13855's walking speed, the config default).
 REACH_SPEED_MPS = 1.6

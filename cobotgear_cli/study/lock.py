@@ -16,7 +16,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from cobotgear_cli.errors import CobotGearError, InputFileError
+from cobotgear_cli.errors import CobotGearError, InputFileError, Key
 
 LOCK_NAME = ".cobotgear.lock"
 
@@ -50,7 +50,8 @@ def output_lock(out: Path) -> Iterator[Path]:
                 raise InputFileError(f"{path}: cannot lock ({exc.strerror or exc})") from None
             raise OutputBusy(
                 f"{out}: another cobotgear command (PID {_holder(fd)}) is writing there; "
-                "wait for it to finish or choose another --out"
+                "wait for it to finish or choose another ",
+                Key("out"),
             ) from None
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{os.getpid()}\n".encode("ascii"), 0)

@@ -15,7 +15,7 @@ import time
 from collections.abc import Iterable
 from pathlib import Path
 
-from cobotgear_cli.errors import CobotGearError
+from cobotgear_cli.errors import CobotGearError, Key
 
 STALE = "stale"
 
@@ -52,8 +52,9 @@ def check_owner(out: Path, experiment: str | None, sweep: str = "none") -> None:
             theirs = held
     if theirs is not None:
         raise OutputConflict(
-            f"{out}: holds the results of '{theirs}', not '{mine}'; choose another --out "
-            "(or remove that folder) so that neither replaces the other"
+            f"{out}: holds the results of '{theirs}', not '{mine}'; choose another ",
+            Key("out"),
+            " (or remove that folder) so that neither replaces the other",
         )
 
 

@@ -1,5 +1,5 @@
 """Every failure a user can cause ends in a real process with exit 2, one line naming the
-key, file or address, and no traceback (issue 10, section 5)."""
+key, file or address, and no traceback."""
 
 from __future__ import annotations
 

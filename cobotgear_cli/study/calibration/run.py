@@ -51,7 +51,9 @@ def _pybullet_check(cfg: ExperimentConfig, gains: dict, placements, out: Path, w
     return check_all(th, da, type1, paper)
 
 
-def run_calibration(candidates: int, seed: int, out: Path, workers: int) -> None:
+def run_calibration(candidates: int, seed: int, out: Path, workers: int, command: str = "") -> None:
+    """Search, re-check the best in PyBullet and write the tables and ``best.toml`` under
+    ``out``; ``command`` is the command line that ``best.toml`` records."""
     t0 = time.perf_counter()
     cfg = load_config("point-to-point")
     placements = search_placements(cfg)
@@ -90,7 +92,7 @@ def run_calibration(candidates: int, seed: int, out: Path, workers: int) -> None
         ),
     )
     record = {
-        "command": f"cobotgear calibrate --candidates {candidates} --seed {seed}",
+        "command": command,
         "search": {
             "candidates": candidates,
             "refined": candidates // 2,
