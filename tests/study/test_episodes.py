@@ -203,7 +203,7 @@ def test_legacy_gives_the_first_evaluations_overrides_exactly():
 
 def test_unknown_distribution_is_refused():
     with pytest.raises(ConfigError, match="crossing or legacy"):
-        episode_values("triangle", 1, "nope")
+        EvaluationRequest("triangle", 1, ("none",), distribution="nope")
 
 
 def test_cli_refuses_an_unknown_distribution_in_one_line(tmp_path):

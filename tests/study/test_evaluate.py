@@ -6,6 +6,7 @@ import pandas as pd
 import pytest
 
 from cobotgear_cli.analysis.comparison import wilson
+from cobotgear_cli.cli.flags import evaluation_command
 from cobotgear_cli.errors import Interrupted
 from cobotgear_cli.study.episodes import episode_seed, episode_values
 from cobotgear_cli.study.evaluate import evaluate as run_evaluate
@@ -52,9 +53,9 @@ def test_same_seed_same_csv_across_workers_and_resume(tmp_path):
 def _stop_after(n):
     seen = []
 
-    def progress(_k):
-        seen.append(1)
-        if len(seen) >= n:
+    def progress(k):  # called with 0 once the folder is checked, then 1 per row
+        seen.append(k)
+        if sum(seen) >= n:
             raise KeyboardInterrupt
 
     return progress
@@ -62,7 +63,9 @@ def _stop_after(n):
 
 def test_resume_keeps_only_rows_of_the_same_identity_in_an_intact_file(tmp_path):
     out = tmp_path / "e"
-    evaluate("triangle", 1, CTRLS, out, seed=1, workers=1, report=False)
+    fields = dict(task="triangle", episodes=1, controllers=CTRLS, seed=1, workers=1, out=out)
+    fields |= dict(distribution="crossing", tracked=("hand",))
+    evaluate(**fields, report=False, command=evaluation_command(fields))  # as the CLI does
     first = pd.read_csv(out / "evaluation.csv", dtype={"config_hash": str})
     assert first["config_hash"].nunique() == 2  # one identity per (episode, controller)
     record = json.loads((out / "run.json").read_text())
