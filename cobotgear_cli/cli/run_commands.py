@@ -27,7 +27,7 @@ from cobotgear_cli.cli.options import (
     flag_values,
     parse_values,
 )
-from cobotgear_cli.cli.progress import progress
+from cobotgear_cli.cli.progress import StartedProgress
 
 if TYPE_CHECKING:
     from cobotgear_cli.study.experiment import ExperimentRequest
@@ -71,24 +71,25 @@ def _short(v: float) -> str:
 
 def _experiment(req: ExperimentRequest, workers_max: int) -> None:
     """Plan, run with a progress bar, and print the summary of one request."""
-    from cobotgear_cli.study.experiment import (
-        plan_request,
-        preflight,
-        run_experiment,
-        runs_to_do,
-    )
+    from cobotgear_cli.study.experiment import plan_request, run_experiment, runs_to_do
 
     t0 = time.perf_counter()
     check_out(req.out)
     p = plan_request(req)
-    preflight(p)
     label = f"{p.experiment} {'sweep ' + p.sweep if p.sweep != 'none' else 'run'}"
     todo = runs_to_do(p, req.resume)
     workers = cap_workers(req.workers, workers_max, todo)
-    with progress(label, todo) as bar:
+    bar = StartedProgress(label, todo)  # appears once the output folder is checked
+    try:
         done = run_experiment(
-            p, workers=workers, resume=req.resume, on_done=lambda _s: bar.update(1)
+            p,
+            workers=workers,
+            resume=req.resume,
+            on_done=lambda _s: bar.update(1),
+            on_start=lambda: bar.update(0),
         )
+    finally:
+        bar.close()
     df = done.result.summary
     is_task = bool(p.runs) and p.runs[0].config.task.kind != "point_to_point"
     cols = TASK_COLUMNS if is_task else POINT_COLUMNS

@@ -15,8 +15,6 @@ from cobotgear_cli.config import load_config
 from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.report.figures import draw_all
 from cobotgear_cli.study.geometry import write_geometry
-from cobotgear_cli.study.lock import output_lock
-from cobotgear_cli.study.outdir import check_owner
 from cobotgear_cli.study.runs import ExperimentResult, Plan, execute, finished_rows, plan
 
 
@@ -59,13 +57,6 @@ def plan_request(req: ExperimentRequest) -> Plan:
     )
 
 
-def preflight(p: Plan) -> None:
-    """Refuse at once, before any simulation, a folder that another command is writing
-    into (OutputBusy) or that holds another command's results (OutputConflict)."""
-    with output_lock(p.out_dir):
-        check_owner(p.out_dir, p.experiment, p.sweep)
-
-
 def runs_to_do(p: Plan, resume: bool) -> int:
     """How many runs of ``p`` will be simulated."""
     return len(p.runs) - (len(finished_rows(p)) if resume else 0)
@@ -76,10 +67,12 @@ def run_experiment(
     workers: int = 1,
     resume: bool = False,
     on_done: Callable[[RunSummary], None] | None = None,
+    on_start: Callable[[], None] | None = None,
 ) -> ExperimentRun:
     """Execute the plan and draw its figures from the CSVs just written (under the
     folder's lock, so that figures it no longer draws are moved aside); a geometry suite
-    (``experiment.checks = "geometry"``) also writes its verdicts before the figures."""
+    (``experiment.checks = "geometry"``) also writes its verdicts before the figures.
+    ``on_start`` is called once the folder is locked and checked (``runs.execute``)."""
     tables: list[pd.DataFrame] = []
     suite = bool(p.runs) and p.runs[0].config.experiment.checks == "geometry"
 
@@ -88,5 +81,7 @@ def run_experiment(
             tables.append(write_geometry(p, pd.read_csv(out / "summary.csv")))
         return draw_all(out)
 
-    result = execute(p, workers=workers, on_done=on_done, resume=resume, draw=draw)
+    result = execute(
+        p, workers=workers, on_done=on_done, resume=resume, draw=draw, on_start=on_start
+    )
     return ExperimentRun(result, result.figures, tables[0] if tables else None)

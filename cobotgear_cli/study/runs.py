@@ -206,6 +206,7 @@ def execute(
     on_done: Callable[[RunSummary], None] | None = None,
     resume: bool = False,
     draw: Callable[[Path], list[Path]] | None = None,
+    on_start: Callable[[], None] | None = None,
 ) -> ExperimentResult:
     """Simulate every run of the plan and write the output contract under ``p.out_dir``.
 
@@ -213,11 +214,14 @@ def execute(
     intact files (:func:`finished_rows`) are kept and not simulated again. Run folders
     the plan does not have (and, with ``draw``, figures it no longer draws) are moved
     into ``DIR/stale/``. Holds the folder's lock throughout. Ctrl-C raises
-    :class:`RunInterrupted` after the finished runs are saved.
+    :class:`RunInterrupted` after the finished runs are saved. ``on_start`` is called
+    once the folder is locked and found to be this command's (or new).
     """
     out = p.out_dir
     with output_lock(out):
         check_owner(out, p.experiment, p.sweep)
+        if on_start is not None:
+            on_start()
         recover(out / "runs")
         return _execute_locked(p, workers, on_done, resume, draw)
 
