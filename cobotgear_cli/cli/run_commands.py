@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -26,7 +27,7 @@ from cobotgear_cli.cli.options import (
     flag_values,
     parse_values,
 )
-from cobotgear_cli.cli.progress import progress
+from cobotgear_cli.cli.progress import StartedProgress
 
 if TYPE_CHECKING:
     from cobotgear_cli.study.experiment import ExperimentRequest
@@ -72,26 +73,27 @@ def _short(v: float) -> str:
 
 def _experiment(req: ExperimentRequest, workers_max: int) -> None:
     """Plan, run with a progress bar, and print the summary of one request."""
-    from cobotgear_cli.study.experiment import (
-        plan_request,
-        preflight,
-        run_experiment,
-        runs_to_do,
-    )
+    from cobotgear_cli.study.experiment import plan_request, run_experiment, runs_to_do
 
     t0 = time.perf_counter()
     check_out(req.out)
     p = plan_request(req)
-    preflight(p)
     default = "" if req.out else " (the default --out, under the working directory)"
     typer.echo(f"output: {p.out_dir.resolve()}{default}", err=True)
     label = f"{p.experiment} {'sweep ' + p.sweep if p.sweep != 'none' else 'run'}"
     todo = runs_to_do(p, req.resume)
     workers = cap_workers(req.workers, workers_max, todo)
-    with progress(label, todo) as bar:
+    bar = StartedProgress(label, todo)  # appears once the output folder is checked
+    try:
         done = run_experiment(
-            p, workers=workers, resume=req.resume, on_done=lambda _s: bar.update(1)
+            p,
+            workers=workers,
+            resume=req.resume,
+            on_done=lambda _s: bar.update(1),
+            on_start=lambda: bar.update(0),
         )
+    finally:
+        bar.close()
     df = done.result.summary
     is_task = bool(p.runs) and p.runs[0].config.task.kind != "point_to_point"
     cols = TASK_COLUMNS if is_task else POINT_COLUMNS
@@ -127,6 +129,32 @@ def _experiment(req: ExperimentRequest, workers_max: int) -> None:
         )
 
 
+def _request(
+    name: str,
+    config: Path | None,
+    sets: list[str] | None,
+    seed: int | None,
+    out: Path | None,
+    workers: int,
+    resume: bool,
+    values: dict[str, Any],
+) -> ExperimentRequest:
+    """The request of ``run NAME`` (``sweep`` adds its parameter and values) from the
+    options both commands share."""
+    from cobotgear_cli.study.experiment import ExperimentRequest
+
+    return ExperimentRequest(
+        name=name,
+        config_path=config,
+        sets=tuple(sets or ()),
+        values=values,
+        seed=seed,
+        out=out,
+        workers=workers,
+        resume=resume,
+    )
+
+
 def _run_command(name: str, doc: str):
     @boundary
     def command(
@@ -140,18 +168,9 @@ def _run_command(name: str, doc: str):
         resume: ResumeOpt = False,
         controller: ControllerOpt = None,
     ) -> None:
-        from cobotgear_cli.study.experiment import ExperimentRequest as Request
-
         _experiment(
-            Request(
-                name=name,
-                config_path=config,
-                sets=tuple(set_ or ()),
-                values=flag_values(render, controller),
-                seed=seed,
-                out=out,
-                workers=workers,
-                resume=resume,
+            _request(
+                name, config, set_, seed, out, workers, resume, flag_values(render, controller)
             ),
             workers_max,
         )
@@ -176,23 +195,10 @@ def sweep(
     controller: ControllerOpt = None,
 ) -> None:
     """Experiments 1 and 2: sweep theta_OBS (deg) or d_AT (m) over both hand placements."""
-    from cobotgear_cli.study.experiment import ExperimentRequest as Request
-
-    _experiment(
-        Request(
-            name="point-to-point",
-            config_path=config,
-            sets=tuple(set_ or ()),
-            values=flag_values(False, controller),
-            seed=seed,
-            out=out,
-            sweep=param,
-            sweep_values=parse_values(values),
-            workers=workers,
-            resume=resume,
-        ),
-        workers_max,
+    req = _request(
+        "point-to-point", config, set_, seed, out, workers, resume, flag_values(False, controller)
     )
+    _experiment(replace(req, sweep=param, sweep_values=parse_values(values)), workers_max)
 
 
 @boundary

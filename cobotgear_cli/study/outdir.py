@@ -15,7 +15,7 @@ import time
 from collections.abc import Iterable
 from pathlib import Path
 
-from cobotgear_cli.errors import CobotGearError
+from cobotgear_cli.errors import CobotGearError, Key
 
 STALE = "stale"
 
@@ -77,8 +77,9 @@ def check_owner(out: Path, experiment: str | None, sweep: str = "none") -> None:
         theirs, unfinished = marked, " (unfinished: that command resumes it)"
     if theirs is not None:
         raise OutputConflict(
-            f"{out}: holds the results of '{theirs}'{unfinished}, not '{mine}'; choose "
-            "another --out (or remove that folder) so that neither replaces the other"
+            f"{out}: holds the results of '{theirs}'{unfinished}, not '{mine}'; choose another ",
+            Key("out"),
+            " (or remove that folder) so that neither replaces the other",
         )
 
 

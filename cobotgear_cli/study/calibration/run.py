@@ -27,18 +27,6 @@ from cobotgear_cli.study.runs import execute, plan
 FAMILY_XS = (-0.05, -0.025, 0.0, 0.025, 0.05)
 #: How many surrogate winners are re-checked in PyBullet.
 PYBULLET_TOP = 5
-#: The keys the search varies (the rest of [controller] stays as configured).
-SEARCHED = (
-    "type_hysteresis_deg",
-    "k_ca1",
-    "k_ca2",
-    "k_ca3",
-    "k_pc2",
-    "blend_length_m",
-    "blend",
-    "tau_per_m",
-    "tanh_form",
-)
 
 
 def search_placements(cfg: ExperimentConfig) -> list[CalibrationPlacement]:
@@ -63,7 +51,9 @@ def _pybullet_check(cfg: ExperimentConfig, gains: dict, placements, out: Path, w
     return check_all(th, da, type1, paper)
 
 
-def run_calibration(candidates: int, seed: int, out: Path, workers: int) -> None:
+def run_calibration(candidates: int, seed: int, out: Path, workers: int, command: str = "") -> None:
+    """Search, re-check the best in PyBullet and write the tables and ``best.toml`` under
+    ``out``; ``command`` is the command line that ``best.toml`` records."""
     t0 = time.perf_counter()
     cfg = load_config("point-to-point")
     placements = search_placements(cfg)
@@ -74,8 +64,8 @@ def run_calibration(candidates: int, seed: int, out: Path, workers: int) -> None
         cfg.task.goal,
         candidates,
         seed,
-        workers,
-        cfg.sim.control_period_s,
+        workers=workers,
+        period_s=cfg.sim.control_period_s,
     )
     rows = [{"failures": c.failures, "penalty": c.score, **c.gains} for c in ranked]
     # the gains are the search's inputs: written exactly, not at the 1e-6 of measurements
@@ -102,7 +92,7 @@ def run_calibration(candidates: int, seed: int, out: Path, workers: int) -> None
         ),
     )
     record = {
-        "command": f"cobotgear calibrate --candidates {candidates} --seed {seed}",
+        "command": command,
         "search": {
             "candidates": candidates,
             "refined": candidates // 2,
