@@ -23,6 +23,7 @@ FLAGS = {
     "grid": "--grid",
     "distribution": "--distribution",
     "human.tracked_points": "--tracked",
+    "set": "--set",
 }
 
 

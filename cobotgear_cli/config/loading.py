@@ -16,7 +16,10 @@ from pydantic import BaseModel, ValidationError
 
 from cobotgear_cli.config.relevance import check_used, leaf_keys
 from cobotgear_cli.config.schema import ExperimentConfig
-from cobotgear_cli.errors import ConfigError
+from cobotgear_cli.errors import ConfigError, Key
+
+#: ``--set KEY=VALUE`` items, as error messages name them (the CLI words it as its option).
+SET = Key("set")
 
 
 def experiments_dir() -> Path:
@@ -48,36 +51,42 @@ def _suggest(key: str) -> str:
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
-def _format_error(exc: ValidationError, source: str) -> str:
+#: Where a config came from, as message parts (a file, and "with --set" when items were).
+Source = tuple[str, ...]
+
+
+def _format_error(exc: ValidationError, source: Source) -> ConfigError:
     err = exc.errors()[0]
     loc = ".".join(str(x) for x in err["loc"])
     msg = err["msg"].removeprefix("Value error, ")
     if err["type"] == "extra_forbidden":
-        return f"{source}: unknown key '{loc}'{_suggest(loc)}"
+        return ConfigError(*source, f": unknown key '{loc}'{_suggest(loc)}")
     if err["type"] == "missing":
-        return f"{source}: missing key '{loc}'"
+        return ConfigError(*source, f": missing key '{loc}'")
     where = f"key '{loc}'" if loc else "config"
-    return f"{source}: {where}: {msg}"
+    return ConfigError(*source, f": {where}: {msg}")
 
 
 def parse_set(item: str) -> tuple[str, Any]:
     """``KEY=VALUE`` with a dotted key and a TOML value (bare words are strings)."""
     if "=" not in item:
-        raise ConfigError(f"--set {item!r}: expected KEY=VALUE, e.g. controller.d_at=0.25")
+        raise ConfigError(SET, f" {item!r}: expected KEY=VALUE, e.g. controller.d_at=0.25")
     key, raw = item.split("=", 1)
     key = key.strip()
     if not key or any(not part.isidentifier() for part in key.split(".")):
-        raise ConfigError(f"--set {item!r}: invalid key {key!r}")
+        raise ConfigError(SET, f" {item!r}: invalid key {key!r}")
     raw = raw.strip()
     if "\n" in raw or "\r" in raw:
-        raise ConfigError(f"--set {key}: one KEY=VALUE per --set (the value holds a line break)")
+        raise ConfigError(
+            SET, f" {key}: one KEY=VALUE per ", SET, " (the value holds a line break)"
+        )
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
         if raw and all(ch.isalnum() or ch in "_-" for ch in raw):
             value = raw
         else:
-            raise ConfigError(f"--set {key}: value {raw!r} is not a TOML value") from None
+            raise ConfigError(SET, f" {key}: value {raw!r} is not a TOML value") from None
     return key, value
 
 
@@ -90,7 +99,7 @@ def _apply(data: dict[str, Any], key: str, value: Any) -> None:
             child = {}
             node[part] = child
         if not isinstance(child, dict):
-            raise ConfigError(f"--set {key}: '{part}' is not a table")
+            raise ConfigError(SET, f" {key}: '{part}' is not a table")
         node = child
     node[parts[-1]] = value
     if key == "human.position":
@@ -144,35 +153,35 @@ def config_from_dict(
     """Validate a config mapping (after applying ``--set`` items, then ``values``) into
     ExperimentConfig."""
     data = _deep_copy(data)
-    src = source
+    src: Source = (source,)
     set_keys: list[str] = []
     for item in overrides:
         key, value = parse_set(item)
         set_keys.extend(leaf_keys(key, value))
         _apply(data, key, value)
         _resolve_paths(data, Path.cwd(), [k for k in PATH_KEYS if k == key])
-        src = f"{source} with --set"
+        src = (source, " with ", SET)
     for key, value in (values or {}).items():
         _apply(data, key, _deep_copy(value))
-        src = f"{source} with {key}"
+        src = (f"{source} with {key}",)
     config = _validate(data, src)
     check_used(config, set_keys)
     return config
 
 
-def _validate(data: dict[str, Any], source: str) -> ExperimentConfig:
+def _validate(data: dict[str, Any], source: Source) -> ExperimentConfig:
     """ExperimentConfig from ``data``, strictly: a bool or a string where a number is
     expected (``d_at = true``, ``d_at = "0.25"``), or a number where a bool is, is
     refused instead of converted (an integer where a float is expected stays fine)."""
     try:
         config = ExperimentConfig.model_validate(data)
     except ValidationError as exc:
-        raise ConfigError(_format_error(exc, source)) from None
+        raise _format_error(exc, source) from None
     coerced = _coerced(data, config.model_dump(), "")
     if coerced is not None:
         key, raw, valid = coerced
         kind = "true or false" if isinstance(valid, bool) else "a number"
-        raise ConfigError(f"{source}: key '{key}': expected {kind}, got {raw!r}")
+        raise ConfigError(*source, f": key '{key}': expected {kind}, got {raw!r}")
     return config
 
 
@@ -208,7 +217,7 @@ def with_values(config: ExperimentConfig, values: Mapping[str, Any]) -> Experime
     data = config.model_dump(mode="json", exclude_none=True)
     for key, value in values.items():
         _apply(data, key, _deep_copy(value))
-    return _validate(data, ", ".join(f"{k}={v}" for k, v in values.items()))
+    return _validate(data, (", ".join(f"{k}={v}" for k, v in values.items()),))
 
 
 def _deep_copy(data: Any) -> Any:

@@ -11,7 +11,7 @@ from typing import Any
 
 from cobotgear_cli.config.motions import MOTION_SECTIONS
 from cobotgear_cli.config.schema import ExperimentConfig
-from cobotgear_cli.errors import ConfigError
+from cobotgear_cli.errors import ConfigError, Key
 
 Used = Callable[[ExperimentConfig], bool]
 
@@ -56,7 +56,7 @@ def leaf_keys(key: str, value: Any) -> Iterator[str]:
     ConfigError for an empty table anywhere in it."""
     if isinstance(value, dict):
         if not value:
-            raise ConfigError(f"--set {key}={{}}: an empty table changes nothing")
+            raise ConfigError(Key("set"), f" {key}={{}}: an empty table changes nothing")
         for k, v in value.items():
             yield from leaf_keys(f"{key}.{k}", v)
     else:
@@ -73,7 +73,8 @@ def check_used(config: ExperimentConfig, keys: list[str]) -> None:
         for prefix, used, why in rules():
             if _matches(key, prefix) and not used(config):
                 raise ConfigError(
-                    f"--set {key}: the {config.experiment.name} experiment does not use it "
+                    Key("set"),
+                    f" {key}: the {config.experiment.name} experiment does not use it "
                     f"({why}; task.kind = {config.task.kind!r}, human.motion = "
-                    f"{config.human.motion!r}), so it would change nothing"
+                    f"{config.human.motion!r}), so it would change nothing",
                 )

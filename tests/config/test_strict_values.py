@@ -42,5 +42,5 @@ def test_program_values_are_as_strict():
     "item", ["controller.d_at=0.25\ntask.timeout_s=1", "controller.d_at=0.25\rx=1"]
 )
 def test_a_line_break_in_a_set_is_refused(item):
-    with pytest.raises(ConfigError, match="one KEY=VALUE per --set"):
+    with pytest.raises(ConfigError, match="one KEY=VALUE per"):
         parse_set(item)
