@@ -16,6 +16,7 @@ import numpy as np
 from cobotgear_cli.robot.urdf import TOOL_LINK, share_dir, ur10_urdf, ur10_with_tool_urdf
 from cobotgear_cli.sim.bullet import pb
 from cobotgear_cli.sim.human_bodies import HumanBodies
+from cobotgear_cli.sim.motors import Motors
 from cobotgear_cli.sim.proximity import Proximity
 
 _RZ_PI = np.array([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
@@ -82,7 +83,6 @@ class World(Proximity):
         self._link_names[-1] = pb.getBodyInfo(self.robot, physicsClientId=c)[0].decode()
         self.tool0_link = links["tool0"]
         self.tool_link: int | None = links.get(TOOL_LINK)
-        self._efforts = list(spec.effort_limits_nm)
         for j in range(pb.getNumJoints(self.robot, physicsClientId=c)):
             pb.changeDynamics(
                 self.robot, j, linearDamping=0.0, angularDamping=0.0, physicsClientId=c
@@ -90,11 +90,8 @@ class World(Proximity):
         self.human = HumanBodies(c, self.base_to_world)
         self.scene_bodies: list[int] = [self.floor, self.pedestal]
         self.free_drive = False
-        self._dt = 1.0 / spec.physics_hz
-        self._motor = np.zeros(len(self.joints))  # the motors' velocity target now (rad/s)
-        self._target = np.zeros(len(self.joints))  # where speedj takes it (rad/s)
-        self._accel = math.inf  # speedj acceleration of the leading joint (rad/s^2)
-        self._ramping = False  # the motors have not reached the target yet
+        efforts = list(spec.effort_limits_nm)
+        self.motors = Motors(c, self.robot, self.joints, efforts, 1.0 / spec.physics_hz)
 
     def close(self) -> None:
         if pb.isConnected(self.client):
@@ -127,7 +124,7 @@ class World(Proximity):
         for j, qj in zip(self.joints, q0, strict=True):
             pb.resetJointState(self.robot, j, float(qj), 0.0, physicsClientId=c)
         self.human.place(hand_in_base, hand_radius_m, forearm)
-        self._set_motors(np.zeros(len(self.joints)))
+        self.motors.set(np.zeros(len(self.joints)))
         self.command_velocity(np.zeros(len(self.joints)))
 
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
@@ -140,7 +137,7 @@ class World(Proximity):
     def motor_velocity(self) -> np.ndarray:
         """The joint speeds the velocity motors drive the next step toward (rad/s): the
         robot's own motion, whatever a contact does to the measured speeds."""
-        return self._motor.copy()
+        return self.motors.velocity
 
     # -- actuation ---------------------------------------------------------------------
     def command_velocity(self, dq_radps: np.ndarray, accel_radps2: float = math.inf) -> None:
@@ -149,7 +146,7 @@ class World(Proximity):
         in joint-velocity space); ``inf`` sets it at once (the protective stop's own ramp).
         The target is held until the next command. Leaves free drive."""
         self.free_drive = False
-        self._speedj(dq_radps, accel_radps2)
+        self.motors.speedj(dq_radps, accel_radps2)
 
     def enter_free_drive(self) -> None:
         """Free drive: from now on the motors take ``free_drive_velocity`` commands."""
@@ -158,40 +155,12 @@ class World(Proximity):
     def free_drive_velocity(self, dq_radps: np.ndarray) -> None:
         """The free-drive admittance's joint speeds for this step, set at once."""
         self.free_drive = True
-        self._speedj(dq_radps, math.inf)
-
-    def _speedj(self, dq_radps: np.ndarray, accel_radps2: float) -> None:
-        self._target = np.asarray(dq_radps, dtype=float).copy()
-        self._accel = accel_radps2
-        self._advance_motors()
-
-    def _advance_motors(self) -> None:
-        delta = self._target - self._motor
-        lead = float(np.max(np.abs(delta)))
-        step = self._accel * self._dt
-        if lead <= step:
-            self._ramping = False
-            if lead > 0.0:
-                self._set_motors(self._target.copy())
-        else:
-            self._ramping = True
-            self._set_motors(self._motor + delta * (step / lead))
-
-    def _set_motors(self, dq_radps: np.ndarray) -> None:
-        self._motor = dq_radps
-        pb.setJointMotorControlArray(
-            self.robot,
-            self.joints,
-            pb.VELOCITY_CONTROL,
-            targetVelocities=[float(v) for v in dq_radps],
-            forces=self._efforts,
-            physicsClientId=self.client,
-        )
+        self.motors.speedj(dq_radps, math.inf)
 
     def step(self) -> None:
         pb.stepSimulation(physicsClientId=self.client)
-        if self._ramping:
-            self._advance_motors()
+        if self.motors.ramping:
+            self.motors.advance()
 
     def tcp_from_bullet(self) -> np.ndarray:
         """tool0 origin from PyBullet's own forward kinematics (base frame), for checks."""

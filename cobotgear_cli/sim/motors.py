@@ -1,0 +1,63 @@
+"""The robot's joint velocity motors as UR's ``speedj`` drives them: a velocity target
+reached with the leading joint accelerating at a given rate (all joints together, along a
+straight line in joint-velocity space), advanced once at the command and once after each
+physics step; ``inf`` sets the target at once."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cobotgear_cli.sim.bullet import pb
+
+
+class Motors:
+    """The velocity motors of ``joints`` of body ``robot`` (PyBullet ``client``), with
+    their effort limits (N m) and the physics step ``dt_s`` (s)."""
+
+    def __init__(
+        self, client: int, robot: int, joints: list[int], efforts: list[float], dt_s: float
+    ) -> None:
+        self._client, self._robot, self._joints, self._efforts = client, robot, joints, efforts
+        self._dt = dt_s
+        self._motor = np.zeros(len(joints))  # the motors' velocity target now (rad/s)
+        self._target = np.zeros(len(joints))  # where speedj takes it (rad/s)
+        self._accel = math.inf  # speedj acceleration of the leading joint (rad/s^2)
+        self.ramping = False  # the motors have not reached the target yet
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """The velocity target the motors have now (rad/s), a copy."""
+        return self._motor.copy()
+
+    def speedj(self, dq_radps: np.ndarray, accel_radps2: float) -> None:
+        """Move the target to ``dq_radps`` (rad/s) at ``accel_radps2`` (rad/s^2)."""
+        self._target = np.asarray(dq_radps, dtype=float).copy()
+        self._accel = accel_radps2
+        self.advance()
+
+    def advance(self) -> None:
+        """One physics step of the ramp toward the target."""
+        delta = self._target - self._motor
+        lead = float(np.max(np.abs(delta)))
+        step = self._accel * self._dt
+        if lead <= step:
+            self.ramping = False
+            if lead > 0.0:
+                self.set(self._target.copy())
+        else:
+            self.ramping = True
+            self.set(self._motor + delta * (step / lead))
+
+    def set(self, dq_radps: np.ndarray) -> None:
+        """Drive the motors at ``dq_radps`` (rad/s) from now on."""
+        self._motor = dq_radps
+        pb.setJointMotorControlArray(
+            self._robot,
+            self._joints,
+            pb.VELOCITY_CONTROL,
+            targetVelocities=[float(v) for v in dq_radps],
+            forces=self._efforts,
+            physicsClientId=self._client,
+        )
