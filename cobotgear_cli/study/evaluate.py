@@ -33,15 +33,26 @@ from cobotgear_cli.study.episode_run import (
 )
 from cobotgear_cli.study.episodes import Episode, episode_jobs
 from cobotgear_cli.study.executor import run_ordered
+from cobotgear_cli.study.folder import rewriting
 from cobotgear_cli.study.lock import output_lock
 from cobotgear_cli.study.manifest import write_manifest
 from cobotgear_cli.study.nominal import nominal_task_time
-from cobotgear_cli.study.outdir import check_owner, move_stale, stale_dest, stale_figures
+from cobotgear_cli.study.outdir import (
+    check_owner,
+    describe,
+    move_stale,
+    stale_dest,
+    stale_figures,
+)
 from cobotgear_cli.study.request import CellTarget, EvaluationRequest
 from cobotgear_cli.study.resume import EVAL_MANIFEST, finished_episode_rows, why_not_resumable
 
 #: the file in DIR saying how the last ``evaluate`` into DIR ran (command, wall time, cores)
 RUN_RECORD = "run.json"
+#: The tables an evaluation writes anew at its end (held aside until it has finished).
+TABLES = ("comparison.csv", "comparison.md", "kinds.csv", "kinds.md", "evaluation.json")
+#: The files it reads to resume and then rewrites row by row (copied aside until then).
+GROWN = ("evaluation.csv", EVAL_MANIFEST)
 
 
 class _CellRows:
@@ -91,6 +102,10 @@ def evaluate_cells(
         for out, _cell in cells:
             stack.enter_context(output_lock(out))
             check_owner(out, None)
+        for out, _cell in cells:
+            tables = [out / name for name in TABLES]
+            grown = [out / name for name in GROWN]
+            stack.enter_context(rewriting(out, describe(None), (), tables, grown))
         if progress:
             progress(0)
         return _evaluate_locked(req, cells, progress)

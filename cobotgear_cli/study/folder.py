@@ -116,14 +116,20 @@ class Rewrite:
 
 @contextmanager
 def rewriting(
-    out: Path, owner: str, stale: Iterable[Path] = (), replaced: Iterable[Path] = ()
+    out: Path,
+    owner: str,
+    stale: Iterable[Path] = (),
+    replaced: Iterable[Path] = (),
+    grown: Iterable[Path] = (),
 ) -> Iterator[Rewrite]:
     """Rewrite ``out`` for the command ``owner`` (its description).
 
     Before the first write: the mark is set; ``stale`` entries (that the command neither
     produces nor keeps) and, in a folder no command owns, every entry go to
     ``out/stale/<time>/``; ``replaced`` entries (that the command writes anew under the
-    same name) go to a hidden folder beside them. On success the mark and the replaced
+    same name) go to a hidden folder beside them, and ``grown`` files (that the command
+    reads and then rewrites, such as an evaluation.csv it resumes) are copied there. On
+    success the mark and the replaced
     entries are removed. On an interruption the mark stays (the folder is resumable). On
     any other failure what the command wrote is moved into ``out/stale/<time>-failed/``,
     every moved entry is put back, and the mark is as it was before."""
@@ -136,6 +142,10 @@ def rewriting(
     rw.moved.extend(move_stale(out, aside, rw.dest))
     back = dict(zip(aside, rw.moved, strict=True))
     back.update(zip(again, move_stale(out, again, held), strict=True))
+    for f in (p for p in dict.fromkeys(grown) if p.is_file() and p not in back):
+        back[f] = held / f.relative_to(out)
+        back[f].parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(f, back[f])
     before = _entries(out)
     atomic_write_text(out / INCOMPLETE_MARK, owner + "\n")
     try:

@@ -88,3 +88,35 @@ def test_figures_takes_the_folders_lock(tmp_path):
     finally:
         holder.send_signal(signal.SIGKILL)
         holder.wait()
+
+
+def test_an_interrupted_evaluation_stays_an_evaluation_and_resumes(tmp_path):
+    out = tmp_path / "E"
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
+    args = ["evaluate", "--episodes", "3", "--controllers", "none", "--workers", "1"]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cobotgear_cli", *args, "--out", str(out)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env=env,
+        cwd=ROOT,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    try:
+        end = time.monotonic() + 120
+        while not (out / "evaluation.csv").is_file() and time.monotonic() < end:
+            time.sleep(0.1)
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=60) == 130
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert (out / ".incomplete").read_text().strip() == "evaluate"
+    assert_clean_failure(cli("figures", str(out)), "incomplete")
+    taken = cli("sweep", "--param", "d_at", "--values", "0.2", "--out", str(out))
+    assert_clean_failure(taken, "'evaluate' (unfinished")
+    r = cli(*args, "--out", str(out), "--resume")
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert not (out / ".incomplete").exists() and (out / "evaluation.json").is_file()
+    assert len(pd.read_csv(out / "evaluation.csv")) == 3

@@ -23,6 +23,7 @@ def evaluate(*args, progress=None, **kwargs):
 def test_pairing_every_controller_sees_the_same_human(tmp_path):
     (tmp_path / "a" / "figures").mkdir(parents=True)
     (tmp_path / "a" / "figures" / "old_version.png").write_bytes(b"stale")
+    (tmp_path / "a" / "evaluation.json").write_text("{}")  # an earlier evaluation's folder
     df = evaluate("triangle", 2, CTRLS, tmp_path / "a", seed=5, workers=1)
     assert [p.name for p in df.attrs["stale"]] == ["old_version.png"]  # moved aside
     assert not (tmp_path / "a" / "figures" / "old_version.png").exists()
