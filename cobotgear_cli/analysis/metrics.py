@@ -5,18 +5,15 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from itertools import pairwise
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
 from cobotgear_cli.analysis.arrival import arrival_time
+from cobotgear_cli.analysis.outcome import OutcomeView
 from cobotgear_cli.analysis.pfl import summarize_contacts
 from cobotgear_cli.controller import Mode
 from cobotgear_cli.robot.base import joint_columns_in
-
-if TYPE_CHECKING:
-    from cobotgear_cli.sim.outcome import RunOutcome
 
 
 @dataclass(frozen=True, slots=True)
@@ -90,7 +87,7 @@ def deviation_from_segment(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> 
     return np.linalg.norm(points - (a + s[:, None] * ab), axis=1)
 
 
-def _duration(outcome: RunOutcome) -> float:
+def _duration(outcome: OutcomeView) -> float:
     """Time to reach the goal within ``task.goal_tolerance_m`` (interpolated on the trace);
     the simulated time of the run when it never gets there."""
     cfg = outcome.spec.config
@@ -117,7 +114,7 @@ def mode_times(modes: Sequence[str], period: float) -> dict[str, float]:
     return {c: round(count[m] * period, 9) for c, m in zip(MODE_TIME_COLUMNS, Mode, strict=True)}
 
 
-def summarize(outcome: RunOutcome, sweep: str, baseline: RunOutcome | None = None) -> RunSummary:
+def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = None) -> RunSummary:
     spec = outcome.spec
     cfg = spec.config
     tr = outcome.trace
@@ -218,14 +215,14 @@ def _num(v: int | None) -> float:
     return float("nan") if v is None else float(v)
 
 
-def _laps(outcome: RunOutcome) -> float:
+def _laps(outcome: OutcomeView) -> float:
     task = outcome.spec.config.task
     if not task.waypoints:
         return float("nan")
     return float(len(outcome.progress.goals_reached_s) // len(task.waypoints))
 
 
-def _task_time(outcome: RunOutcome) -> float:
+def _task_time(outcome: OutcomeView) -> float:
     """Time at which the last goal was reached (NaN when it was not)."""
     progress = outcome.progress
     if len(progress.goals_reached_s) < progress.goal_count:
