@@ -4,6 +4,7 @@ an evaluation records in its ``run.json``."""
 
 from __future__ import annotations
 
+import shlex
 from collections.abc import Mapping
 from typing import Any
 
@@ -24,6 +25,7 @@ FLAGS = {
     "distribution": "--distribution",
     "human.tracked_points": "--tracked",
     "set": "--set",
+    "config": "--config",
 }
 
 
@@ -39,7 +41,8 @@ def message(exc: CobotGearError) -> str:
 
 def evaluation_command(fields: Mapping[str, Any]) -> str:
     """The ``cobotgear evaluate`` command line of these request fields (task, episodes,
-    controllers, seed, workers, out, distribution, tracked)."""
+    controllers, seed, workers, out, distribution, tracked, and config and sets when
+    given)."""
     words = ["cobotgear evaluate"]
     for key in ("task", "episodes", "controllers", "seed", "workers", "out"):
         value = fields[key]
@@ -48,4 +51,7 @@ def evaluation_command(fields: Mapping[str, Any]) -> str:
         words.append(f"{flag('distribution')} {fields['distribution']}")
     if tuple(fields["tracked"]) != DEFAULT_TRACKED:
         words.append(f"{flag('human.tracked_points')} {','.join(fields['tracked'])}")
+    if fields.get("config") is not None:
+        words.append(f"{flag('config')} {shlex.quote(str(fields['config']))}")
+    words += [f"{flag('set')} {shlex.quote(item)}" for item in fields.get("sets", ())]
     return " ".join(words)

@@ -21,6 +21,16 @@ SetOpt = Annotated[
     list[str] | None,
     typer.Option("--set", help="override KEY=VALUE, dotted key and TOML value; repeatable"),
 ]
+EvalSetOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--set",
+        help="override KEY=VALUE in every episode's config (dotted key, TOML value; "
+        "repeatable), before the episode's own draws: it cannot change controller.kind "
+        "(--controllers), human.tracked_points (--tracked), the human's motion, body and "
+        "its keys, the tracker noise or the person's task timing, which every episode sets",
+    ),
+]
 SEED_MAX = 2**32 - 1
 SeedOpt = Annotated[
     int | None,

@@ -15,6 +15,8 @@ from cobotgear_cli.cli.options import (
     DEFAULT_WORKERS,
     DEFAULT_WORKERS_MAX,
     SEED_MAX,
+    ConfigOpt,
+    EvalSetOpt,
     ResumeOpt,
     WorkersMaxOpt,
     WorkersOpt,
@@ -99,6 +101,8 @@ def evaluate(
             "paper's setup), elbow, shoulder, head",
         ),
     ] = "hand",
+    config: ConfigOpt = None,
+    set_: EvalSetOpt = None,
 ) -> None:
     """Randomized, paired episodes per controller: collision rates, clearance, overhead."""
     from cobotgear_cli.study.evaluate import evaluate as run_evaluation
@@ -113,6 +117,7 @@ def evaluate(
     fields = dict(task=task, episodes=episodes, controllers=names, seed=seed, workers=workers)
     fields |= dict(out=out, distribution=distribution)
     fields |= dict(tracked=tuple(n.strip() for n in tracked.split(",")))
+    fields |= dict(config=config, sets=tuple(set_ or ()))
     command = evaluation_command(fields)
     # refuses a bad request here, before the progress bar: one line on bad input
     req = EvaluationRequest(

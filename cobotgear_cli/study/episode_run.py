@@ -14,6 +14,10 @@ from cobotgear_cli.study.episodes import Episode
 from cobotgear_cli.study.identity import config_hash
 from cobotgear_cli.study.road import RunSpec, simulate_baseline, simulate_run
 
+#: Where an evaluation's configs start: an experiment file (None: the task's) and
+#: ``--set KEY=VALUE`` items.
+Base = tuple[str | None, tuple[str, ...]]
+
 EVAL_COLUMNS = [
     "episode",
     "controller",
@@ -40,7 +44,8 @@ EVAL_COLUMNS = [
 
 
 def episode_config(ep: Episode) -> ExperimentConfig:
-    return load_config(ep.task, values=ep.overrides())
+    """The episode's experiment file, its ``--set`` items, then its own overrides."""
+    return load_config(ep.config or ep.task, ep.sets, values=ep.overrides())
 
 
 def episode_hash(ep: Episode) -> str:
@@ -83,10 +88,14 @@ def run_episode(ep: Episode) -> dict[str, object]:
     return row
 
 
-def baseline_time(task: str, cell: tuple[tuple[str, Any], ...] = ()) -> float:
+def baseline_time(
+    task: str, cell: tuple[tuple[str, Any], ...] = (), base: Base = (None, ())
+) -> float:
     """Task time of ``none`` without the human (the overhead reference), with a grid
-    cell's overrides when there is one."""
-    cfg = load_config(task, values={**dict(cell), "controller.kind": "none"})
+    cell's overrides when there is one, from ``base`` (an experiment file, None: the
+    task's, and ``--set`` items)."""
+    path, sets = base
+    cfg = load_config(path or task, sets, values={**dict(cell), "controller.kind": "none"})
     spec = RunSpec("baseline", task, cfg.human.scenarios()[0], cfg, 0)
     return simulate_baseline(spec).summary.task_time_s
 
@@ -122,9 +131,10 @@ class BaselineJob:
     cell: int
     task: str
     values: tuple[tuple[str, Any], ...] = ()
+    base: Base = (None, ())
 
     def run(self) -> float:
-        return baseline_time(self.task, self.values)
+        return baseline_time(self.task, self.values, self.base)
 
     def record(self, rows: CellRows, result: Any) -> int:
         """Keep the cell's overhead reference; no episode done."""

@@ -15,7 +15,8 @@ same episode everywhere. Two distributions:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
@@ -29,6 +30,31 @@ DEFAULT_DISTRIBUTION = DISTRIBUTIONS[0]
 
 #: the points every episode tracks unless the request says otherwise (the paper's setup)
 DEFAULT_TRACKED: tuple[str, ...] = ("hand",)
+
+
+def episode_keys() -> tuple[str, ...]:
+    """The dotted keys (or tables) that the episodes set themselves, after the request's
+    ``--set`` items, so that a ``--set`` of one would change nothing: the controller
+    (``controllers``), the tracked points (``tracked``), the human's motion and every key
+    a motion kind reads (each episode chooses its own), its body, and the draws of the
+    distributions (tracker noise, the person's own task timing)."""
+    from cobotgear_cli.config.motions import MOTION_SECTIONS
+
+    motion = {f"human.{f}" for cls in MOTION_SECTIONS.values() for f in cls.model_fields}
+    motion.discard("human.kind")
+    fixed = (
+        "controller.kind",
+        "human.tracked_points",
+        "human.motion",
+        "human.body",
+        "tracker.htc_vive.noise_sd_xy_m",
+        "tracker.htc_vive.glitch_rate_per_s",
+        "tracker.antilatency.occlusion_rate_per_s",
+        "scene.human_start_s",
+        "scene.human_reach_s",
+        "scene.human_grasp_s",
+    )
+    return fixed + tuple(sorted(motion))
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -56,9 +82,14 @@ class Episode:
     cell: tuple[tuple[str, Any], ...] = ()
     #: the episode's kind (``study/crossing.py``), or "legacy"
     kind: str = "legacy"
+    #: the experiment file every episode starts from (None: ``experiments/<task>.toml``)
+    config: str | None = None
+    #: ``--set KEY=VALUE`` items applied to that file before :meth:`overrides`
+    sets: tuple[str, ...] = ()
 
     def overrides(self) -> dict[str, Any]:
-        """The episode's overrides, then its grid cell's, plus its controller."""
+        """The episode's overrides, then its grid cell's, plus its controller (applied
+        after :attr:`sets`)."""
         return {**dict(self.values), **dict(self.cell), "controller.kind": self.controller}
 
 
@@ -118,6 +149,8 @@ class EpisodeDraw(Protocol):
     seed: int
     distribution: str
     tracked: tuple[str, ...]
+    config: Path | None
+    sets: tuple[str, ...]
 
 
 def episode_jobs(
@@ -127,13 +160,16 @@ def episode_jobs(
     (episode, controller) order; ``cell`` (a grid cell's overrides) is the same for all of
     them, so the episodes stay paired across cells. ``req.tracked`` sets
     ``human.tracked_points`` in every episode (the paper's hand alone adds no override, so
-    those episodes and their hashes are the plain ones)."""
+    those episodes and their hashes are the plain ones). Every episode starts from
+    ``req.config`` (or the task's file) with ``req.sets`` applied."""
     jobs = []
+    base = None if req.config is None else str(req.config)
     for i in range(req.episodes if episodes is None else episodes):
         es = episode_seed(req.seed, i)
         values, worst, kind = episode_values(req.task, es, req.distribution)
         if tuple(req.tracked) != DEFAULT_TRACKED:
             values = (*values, ("human.tracked_points", list(req.tracked)))
         for c in req.controllers:
-            jobs.append(Episode(req.task, i, c, es, values, worst, cell, kind))
+            ep = Episode(req.task, i, c, es, values, worst, cell, kind)
+            jobs.append(replace(ep, config=base, sets=tuple(req.sets)) if base or req.sets else ep)
     return jobs

@@ -85,7 +85,7 @@ def evaluate_cells(
     jobs, so that the workers stay busy across cells; one evaluation table per cell, in
     order. Every cell's folder is locked for the whole batch. Every cell faces the same
     humans (the crossing distribution plans them against the task file's nominal path, not
-    the cell's)."""
+    the cell's, nor that of ``req.config`` and ``req.sets``)."""
     cells = req.cells()
     with ExitStack() as stack:
         for out, _cell in cells:
@@ -108,11 +108,13 @@ def _evaluate_locked(
         rows = _CellRows(out, episode_jobs(req, cell), req.resume)
         runs.append(rows)
         # the baseline is one more job, first, so that it overlaps the episodes; without a
-        # cell, the crossing distribution's nominal run is that baseline, simulated already
-        if req.distribution != "legacy" and not cell:
+        # cell, --config or --set, the crossing distribution's nominal run is that
+        # baseline, simulated already
+        base = (None if req.config is None else str(req.config), tuple(req.sets))
+        if req.distribution != "legacy" and not cell and base == (None, ()):
             rows.base = nominal_task_time(req.task)
         else:
-            jobs.append(BaselineJob(k, req.task, cell))
+            jobs.append(BaselineJob(k, req.task, cell, base))
         jobs += [EpisodeJob(k, e) for e in rows.todo]
     try:
         for job, result in run_ordered(run_job, jobs, req.workers, req.scheduler):
@@ -141,6 +143,8 @@ def _finish(
     df["overhead_s"] = df["task_time_s"].astype(float) - run.base
     meta: dict[str, Any] = {"distribution": req.distribution, "tracked_points": list(req.tracked)}
     meta |= {"cell": dict(cell)} if cell else {}
+    meta |= {"config": str(req.config)} if req.config is not None else {}
+    meta |= {"sets": list(req.sets)} if req.sets else {}
     _write_tables(req, out, df, run.base, meta)
     if not cell and (len(df) > run.kept or not (out / RUN_RECORD).is_file()):
         # how the last invocation that ran rows ran (untracked but for the long ones)

@@ -15,7 +15,8 @@ from cobotgear_cli.config.human_body import (
     TrackedPointsError,
     check_tracked_points,
 )
-from cobotgear_cli.config.loading import with_values
+from cobotgear_cli.config.loading import SET, parse_set, with_values
+from cobotgear_cli.config.relevance import leaf_keys
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES
 from cobotgear_cli.errors import ConfigError, Key, RequestError
 from cobotgear_cli.sim.setup import human_motion
@@ -25,9 +26,10 @@ from cobotgear_cli.study.episodes import (
     DEFAULT_TRACKED,
     DISTRIBUTIONS,
     episode_jobs,
+    episode_keys,
 )
 from cobotgear_cli.study.executor import check_scheduler
-from cobotgear_cli.study.grid_spec import Grid
+from cobotgear_cli.study.grid_spec import RESERVED, Grid
 
 TASKS = ("triangle", "pick-and-place")
 TRACKED = Key("human.tracked_points")
@@ -41,7 +43,10 @@ class EvaluationRequest:
     """Paired episodes of ``distribution`` for every controller, in one folder ``out`` or,
     with ``grid``, in one folder per cell under ``out/cells``. ``tracked`` is every
     episode's ``human.tracked_points``; ``report`` draws a plain evaluation's figures;
-    ``command`` is the command line recorded in ``run.json`` (None: not run from one)."""
+    ``command`` is the command line recorded in ``run.json`` (None: not run from one).
+    ``config`` replaces the task's experiment file as every episode's base and ``sets``
+    (``--set KEY=VALUE`` items) are applied to it, before the episode's own keys
+    (``study/episodes.py`` :func:`episode_keys`, which ``sets`` may not name)."""
 
     task: str = "triangle"
     episodes: int = 20
@@ -56,9 +61,12 @@ class EvaluationRequest:
     grid: Grid | None = None
     report: bool = True
     command: str | None = None
+    config: Path | None = None
+    sets: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         _check_fields(self)
+        _check_base(self)
         _check_cells(self)
         for _out, cell in self.cells():
             _check_first_episode(self, cell)
@@ -121,11 +129,54 @@ def _check_tracked(points: tuple[str, ...]) -> None:
         ) from None
 
 
+def _overlaps(a: str, b: str) -> bool:
+    """Dotted keys ``a`` and ``b`` name the same value, or one holds the other."""
+    return a == b or a.startswith(b + ".") or b.startswith(a + ".")
+
+
+def _check_set_key(req: EvaluationRequest, leaf: str) -> None:
+    """RequestError (key ``set``) when a ``--set`` key would be overridden: the
+    controller (``controllers``), a key every episode sets, or a grid key."""
+    if leaf in RESERVED:
+        where = RESERVED[leaf]
+        raise RequestError("set", SET, f" {leaf}: the {where} are chosen with ", Key(where))
+    hit = next((k for k in episode_keys() if _overlaps(leaf, k)), None)
+    if hit is not None:
+        raise RequestError(
+            "set",
+            SET,
+            f" {leaf}: every episode sets {hit} itself (its human, tracker noise and "
+            "controller come from the distribution), so it would change nothing",
+        )
+    if req.grid is not None and any(_overlaps(leaf, k) for k in req.grid.keys):
+        raise RequestError("set", SET, f" {leaf}: also a key of ", Key("grid"))
+
+
+def _check_base(req: EvaluationRequest) -> None:
+    """The episodes' base: ``req.config`` is the task's experiment, and every ``--set``
+    item is valid, read by the task (``config/relevance.py``), and not a key the episodes
+    set themselves (:func:`episode_keys`) or a grid key."""
+    for item in req.sets:
+        key, value = parse_set(item)
+        for leaf in leaf_keys(key, value):
+            _check_set_key(req, leaf)
+    if req.config is None and not req.sets:
+        return
+    cfg = load_config(req.config or req.task, req.sets)
+    if cfg.experiment.name != req.task:
+        raise RequestError(
+            "config",
+            Key("config"),
+            f" {req.config}: it is the '{cfg.experiment.name}' experiment, not the task "
+            f"'{req.task}'",
+        )
+
+
 def _check_cells(req: EvaluationRequest) -> None:
     """Every grid cell's config, before any simulation (the error names the cell)."""
     if req.grid is None:
         return
-    base = load_config(req.task)
+    base = load_config(req.config or req.task, req.sets)
     for cell in req.grid.cells():
         try:
             with_values(base, dict(cell.values))
@@ -139,7 +190,7 @@ def _check_first_episode(req: EvaluationRequest, cell: tuple[tuple[str, Any], ..
     first = episode_jobs(req, cell, episodes=1)
     if req.tracked != DEFAULT_TRACKED:
         values = {k: v for k, v in first[0].overrides().items() if k != TRACKED}
-        human = load_config(req.task, values=values).human
+        human = load_config(req.config or req.task, req.sets, values=values).human
         try:
             check_tracked_points(req.tracked, human.body, human.forearm)
         except TrackedPointsError as exc:
