@@ -6,7 +6,7 @@ from __future__ import annotations
 import sys
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Protocol
 
@@ -23,9 +23,9 @@ class Updater(Protocol):
 class _Lines:
     """Counts updates; a daemon thread prints ``label: k/n, t s`` every ``period_s``."""
 
-    def __init__(self, label: str, total: int | None, period_s: float):
+    def __init__(self, label: str, total: int | None, period_s: float, start: int = 0):
         self.label, self.total, self.period_s = label, total, period_s
-        self.done = 0
+        self.done = start
         self.t0 = time.monotonic()
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._beat, daemon=True)
@@ -57,15 +57,20 @@ def _is_terminal() -> bool:
 
 
 @contextmanager
-def progress(label: str, total: int | None, period_s: float = HEARTBEAT_S) -> Iterator[Updater]:
-    """A progress bar (terminal) or periodic lines (elsewhere); ``total`` None: no count."""
+def progress(
+    label: str, total: int | None, period_s: float = HEARTBEAT_S, start: int = 0
+) -> Iterator[Updater]:
+    """A progress bar (terminal) or periodic lines (elsewhere) counting from ``start``
+    (the items a resume keeps); ``total`` None: no count."""
     if _is_terminal() and total is not None:
         with typer.progressbar(length=total, label=label, file=sys.stderr) as bar:
+            if start:
+                bar.update(start)
             yield bar
     elif _is_terminal():
         yield _Lines(label, None, period_s)  # interactive: the command prints its own output
     else:
-        with _Lines(label, total, period_s) as lines:
+        with _Lines(label, total, period_s, start) as lines:
             yield lines
 
 
@@ -94,18 +99,24 @@ class PhaseProgress:
 
 class StartedProgress:
     """A progress that appears on its first call (``update(0)``: the command has passed
-    its checks), so that a refused command shows none."""
+    its checks, or ``update(kept)``: it keeps that many finished items), so that a
+    refused command shows none; ``on_start`` is called first with that count (a line
+    to print before the bar)."""
 
-    def __init__(self, label: str, total: int | None) -> None:
-        self.label, self.total = label, total
+    def __init__(
+        self, label: str, total: int | None, on_start: Callable[[int], None] | None = None
+    ) -> None:
+        self.label, self.total, self.on_start = label, total, on_start
         self._cm = None
         self._bar: Updater | None = None
 
     def update(self, n: int) -> None:
         if self._bar is None:
-            self._cm = progress(self.label, self.total)
+            if self.on_start is not None:
+                self.on_start(n)
+            self._cm = progress(self.label, self.total, start=n)
             self._bar = self._cm.__enter__()
-        if n:
+        elif n:
             self._bar.update(n)
 
     def close(self) -> None:

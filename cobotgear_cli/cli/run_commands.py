@@ -83,14 +83,15 @@ def _experiment(req: ExperimentRequest, workers_max: int) -> None:
     label = f"{p.experiment} {'sweep ' + p.sweep if p.sweep != 'none' else 'run'}"
     todo = runs_to_do(p, req.resume)
     workers = cap_workers(req.workers, workers_max, todo)
-    bar = StartedProgress(label, todo)  # appears once the output folder is checked
+    # appears once the output folder is checked, counting the runs a resume keeps
+    bar = StartedProgress(label, len(p.runs))
     try:
         done = run_experiment(
             p,
             workers=workers,
             resume=req.resume,
             on_done=lambda _s: bar.update(1),
-            on_start=lambda: bar.update(0),
+            on_start=bar.update,
         )
     finally:
         bar.close()

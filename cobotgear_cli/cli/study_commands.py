@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import time
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -25,6 +25,9 @@ from cobotgear_cli.cli.options import (
 )
 from cobotgear_cli.cli.progress import PhaseProgress, StartedProgress, progress
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES
+
+if TYPE_CHECKING:
+    from cobotgear_cli.study.request import EvaluationRequest
 
 
 @boundary
@@ -125,7 +128,8 @@ def evaluate(
     )
     check_out(out)
     t0 = time.perf_counter()
-    bar = StartedProgress("episodes", total)  # appears once the output folder is checked
+    # appears once the output folder is checked, after the number of runs and an estimate
+    bar = StartedProgress("episodes", total, lambda kept: _announce(req, kept))
     try:
         df = run_grid(req, bar.update) if cells else run_evaluation(req, bar.update)
     finally:
@@ -148,6 +152,33 @@ def evaluate(
     ran = len(df) - kept
     rate = f"{ran / wall:.2f} episodes/s with {workers} workers" if ran else "nothing to rerun"
     typer.echo(f"{len(df)} rows in {out}/evaluation.csv, {wall:.1f} s ({rate})")
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    if seconds < 5400:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+def _announce(req: EvaluationRequest, kept: int) -> None:
+    """One line on stderr before the progress: the runs to do and the expected wall time."""
+    from cobotgear_cli.study.estimate import SECONDS_PER_RUN, estimate
+
+    e = estimate(req, kept)
+    shape = f"{req.episodes} episodes x {len(req.controllers)} controllers"
+    shape += f" x {req.grid.size} cells" if req.grid else ""
+    runs = f"{e.runs} runs ({shape}{f', {kept} kept by --resume' if kept else ''})"
+    runs += f" + {e.baselines} baseline run{'s' if e.baselines != 1 else ''}"
+    if req.scheduler:
+        typer.echo(f"evaluate: {runs} on the Dask scheduler {req.scheduler}", err=True)
+        return
+    typer.echo(
+        f"evaluate: {runs}, about {_duration(e.seconds)} with {e.parallel} worker(s) "
+        f"(estimate: {SECONDS_PER_RUN:g} s per run per worker, measured on 2 cores)",
+        err=True,
+    )
 
 
 @boundary

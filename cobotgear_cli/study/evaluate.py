@@ -72,7 +72,8 @@ def evaluate(req: EvaluationRequest, progress: Callable[[int], None] | None = No
     comparison.csv/.md and (with ``req.report``) the figures under ``req.out``; returns the
     evaluation table, whose ``attrs["kept"]`` counts the rows ``req.resume`` kept (same
     ``config_hash``, file matching ``evaluation.manifest.json``). ``progress`` is called
-    with 0 once the folder is locked and checked, then with 1 per episode. Holds the
+    once the folder is locked and checked with the number of rows kept (0 without
+    ``req.resume``), then with 1 per episode. Holds the
     folder's lock throughout. With ``req.grid``, the first cell's table
     (:func:`evaluate_cells` gives them all)."""
     return evaluate_cells(req, progress)[0]
@@ -91,8 +92,6 @@ def evaluate_cells(
         for out, _cell in cells:
             stack.enter_context(output_lock(out))
             check_owner(out, None)
-        if progress:
-            progress(0)
         return _evaluate_locked(req, cells, progress)
 
 
@@ -110,12 +109,14 @@ def _evaluate_locked(
         # the baseline is one more job, first, so that it overlaps the episodes; without a
         # cell, --config or --set, the crossing distribution's nominal run is that
         # baseline, simulated already
-        base = (None if req.config is None else str(req.config), tuple(req.sets))
-        if req.distribution != "legacy" and not cell and base == (None, ()):
-            rows.base = nominal_task_time(req.task)
-        else:
+        if _own_baseline(req, cell):
+            base = (None if req.config is None else str(req.config), tuple(req.sets))
             jobs.append(BaselineJob(k, req.task, cell, base))
+        else:
+            rows.base = nominal_task_time(req.task)
         jobs += [EpisodeJob(k, e) for e in rows.todo]
+    if progress:
+        progress(sum(r.kept for r in runs))
     try:
         for job, result in run_ordered(run_job, jobs, req.workers, req.scheduler):
             done = job.record(runs[job.cell], result)
@@ -129,6 +130,19 @@ def _evaluate_locked(
             sum(len(r.order) for r in runs),
         ) from None
     return [_finish(req, run, out, cell, t0) for run, (out, cell) in zip(runs, cells, strict=True)]
+
+
+def _own_baseline(req: EvaluationRequest, cell: tuple[tuple[str, Any], ...]) -> bool:
+    """Whether the evaluation of ``cell`` simulates its own baseline: with a grid cell,
+    ``--config``, ``--set`` or the legacy distribution (else it is the crossing
+    distribution's nominal run, simulated once per process)."""
+    plain = not cell and req.config is None and not req.sets
+    return req.distribution == "legacy" or not plain
+
+
+def baseline_runs(req: EvaluationRequest) -> int:
+    """The baseline simulations that :func:`evaluate_cells` adds to ``req.runs``."""
+    return sum(_own_baseline(req, cell) for _out, cell in req.cells())
 
 
 def _finish(

@@ -67,12 +67,13 @@ def run_experiment(
     workers: int = 1,
     resume: bool = False,
     on_done: Callable[[RunSummary], None] | None = None,
-    on_start: Callable[[], None] | None = None,
+    on_start: Callable[[int], None] | None = None,
 ) -> ExperimentRun:
     """Execute the plan and draw its figures from the CSVs just written (under the
     folder's lock, so that figures it no longer draws are moved aside); a geometry suite
     (``experiment.checks = "geometry"``) also writes its verdicts before the figures.
-    ``on_start`` is called once the folder is locked and checked (``runs.execute``)."""
+    ``on_start`` is called once the folder is locked and checked, with the number of
+    runs a resume keeps (``runs.execute``)."""
     tables: list[pd.DataFrame] = []
     suite = bool(p.runs) and p.runs[0].config.experiment.checks == "geometry"
 

@@ -212,7 +212,7 @@ def execute(
     on_done: Callable[[RunSummary], None] | None = None,
     resume: bool = False,
     draw: Callable[[Path], list[Path]] | None = None,
-    on_start: Callable[[], None] | None = None,
+    on_start: Callable[[int], None] | None = None,
 ) -> ExperimentResult:
     """Simulate every run of the plan and write the output contract under ``p.out_dir``.
 
@@ -221,27 +221,29 @@ def execute(
     the plan does not have (and, with ``draw``, figures it no longer draws) are moved
     into ``DIR/stale/``. Holds the folder's lock throughout. Ctrl-C raises
     :class:`RunInterrupted` after the finished runs are saved. ``on_start`` is called
-    once the folder is locked and found to be this command's (or new).
+    once the folder is locked and found to be this command's (or new), with the number
+    of runs kept.
     """
     out = p.out_dir
     with output_lock(out):
         check_owner(out, p.experiment, p.sweep)
-        if on_start is not None:
-            on_start()
         recover(out / "runs")
-        return _execute_locked(p, workers, on_done, resume, draw)
+        return _execute_locked(p, workers, (on_done, on_start), resume, draw)
 
 
 def _execute_locked(
     p: Plan,
     workers: int,
-    on_done: Callable[[RunSummary], None] | None,
+    calls: tuple[Callable[[RunSummary], None] | None, Callable[[int], None] | None],
     resume: bool,
     draw: Callable[[Path], list[Path]] | None,
 ) -> ExperimentResult:
     out = p.out_dir
+    on_done, on_start = calls
     rows: dict[str, dict] = finished_rows(p) if resume else {}
     kept = len(rows)
+    if on_start is not None:
+        on_start(kept)
     order = {s.run_id: i for i, s in enumerate(p.runs)}
     todo = [spec for spec in p.runs if spec.run_id not in rows]
     again = [out / "summary.csv", *(out / "runs" / s.run_id for s in todo)]
