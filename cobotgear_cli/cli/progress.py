@@ -26,13 +26,15 @@ class _Lines:
     def __init__(self, label: str, total: int | None, period_s: float, start: int = 0):
         self.label, self.total, self.period_s = label, total, period_s
         self.done = start
+        self.phase = ""  # what it does once the count is complete ("drawing figures")
         self.t0 = time.monotonic()
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._beat, daemon=True)
 
     def line(self) -> str:
         count = f"{self.done}/{self.total}" if self.total is not None else "running"
-        return f"{self.label}: {count}, {time.monotonic() - self.t0:.0f} s"
+        phase = f", {self.phase}" if self.phase else ""
+        return f"{self.label}: {count}{phase}, {time.monotonic() - self.t0:.0f} s"
 
     def _beat(self) -> None:
         while not self._stop.wait(self.period_s):
@@ -118,6 +120,17 @@ class StartedProgress:
             self._bar = self._cm.__enter__()
         elif n:
             self._bar.update(n)
+
+    def phase(self, text: str) -> None:
+        """Say what the command does now that the count is complete (``drawing figures``):
+        in the lines from now on, at once; in a terminal, in the bar's label."""
+        bar = self._bar
+        if isinstance(bar, _Lines):
+            bar.phase = text
+            typer.echo(bar.line(), err=True)
+        elif bar is not None and hasattr(bar, "render_progress"):
+            bar.label = f"{self.label} ({text})"
+            bar.render_progress()
 
     def close(self) -> None:
         if self._cm is not None:

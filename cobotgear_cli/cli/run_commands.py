@@ -92,6 +92,7 @@ def _experiment(req: ExperimentRequest, workers_max: int) -> None:
             resume=req.resume,
             on_done=lambda _s: bar.update(1),
             on_start=bar.update,
+            on_draw=lambda: bar.phase("drawing figures"),
         )
     finally:
         bar.close()

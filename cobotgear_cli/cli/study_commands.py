@@ -131,7 +131,10 @@ def evaluate(
     # appears once the output folder is checked, after the number of runs and an estimate
     bar = StartedProgress("episodes", total, lambda kept: _announce(req, kept))
     try:
-        df = run_grid(req, bar.update) if cells else run_evaluation(req, bar.update)
+        if cells:
+            df = run_grid(req, bar.update)
+        else:
+            df = run_evaluation(req, bar.update, lambda: bar.phase("drawing figures"))
     finally:
         bar.close()
     wall = time.perf_counter() - t0
@@ -162,15 +165,19 @@ def _duration(seconds: float) -> str:
     return f"{seconds / 3600:.1f} h"
 
 
+def _n(count: int, word: str) -> str:
+    return f"{count} {word}{'' if count == 1 else 's'}"
+
+
 def _announce(req: EvaluationRequest, kept: int) -> None:
     """One line on stderr before the progress: the runs to do and the expected wall time."""
     from cobotgear_cli.study.estimate import SECONDS_PER_RUN, estimate
 
     e = estimate(req, kept)
-    shape = f"{req.episodes} episodes x {len(req.controllers)} controllers"
-    shape += f" x {req.grid.size} cells" if req.grid else ""
-    runs = f"{e.runs} runs ({shape}{f', {kept} kept by --resume' if kept else ''})"
-    runs += f" + {e.baselines} baseline run{'s' if e.baselines != 1 else ''}"
+    shape = f"{_n(req.episodes, 'episode')} x {_n(len(req.controllers), 'controller')}"
+    shape += f" x {_n(req.grid.size, 'cell')}" if req.grid else ""
+    runs = f"{_n(e.runs, 'run')} ({shape}{f', {kept} kept by --resume' if kept else ''})"
+    runs += f" + {_n(e.baselines, 'baseline run')}"
     if req.scheduler:
         typer.echo(f"evaluate: {runs} on the Dask scheduler {req.scheduler}", err=True)
         return

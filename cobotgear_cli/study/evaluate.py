@@ -67,20 +67,26 @@ class _CellRows:
         return pd.DataFrame([self.done[k] for k in keys], columns=EVAL_COLUMNS)
 
 
-def evaluate(req: EvaluationRequest, progress: Callable[[int], None] | None = None) -> pd.DataFrame:
+def evaluate(
+    req: EvaluationRequest,
+    progress: Callable[[int], None] | None = None,
+    on_draw: Callable[[], None] | None = None,
+) -> pd.DataFrame:
     """Run the paired episodes of ``req`` (study/episodes.py) and write evaluation.csv,
     comparison.csv/.md and (with ``req.report``) the figures under ``req.out``; returns the
     evaluation table, whose ``attrs["kept"]`` counts the rows ``req.resume`` kept (same
     ``config_hash``, file matching ``evaluation.manifest.json``). ``progress`` is called
     once the folder is locked and checked with the number of rows kept (0 without
-    ``req.resume``), then with 1 per episode. Holds the
+    ``req.resume``), then with 1 per episode; ``on_draw`` before the figures are drawn. Holds the
     folder's lock throughout. With ``req.grid``, the first cell's table
     (:func:`evaluate_cells` gives them all)."""
-    return evaluate_cells(req, progress)[0]
+    return evaluate_cells(req, progress, on_draw)[0]
 
 
 def evaluate_cells(
-    req: EvaluationRequest, progress: Callable[[int], None] | None = None
+    req: EvaluationRequest,
+    progress: Callable[[int], None] | None = None,
+    on_draw: Callable[[], None] | None = None,
 ) -> list[pd.DataFrame]:
     """:func:`evaluate` for every cell of ``req`` (one without a grid) in one batch of
     jobs, so that the workers stay busy across cells; one evaluation table per cell, in
@@ -92,13 +98,14 @@ def evaluate_cells(
         for out, _cell in cells:
             stack.enter_context(output_lock(out))
             check_owner(out, None)
-        return _evaluate_locked(req, cells, progress)
+        return _evaluate_locked(req, cells, progress, on_draw)
 
 
 def _evaluate_locked(
     req: EvaluationRequest,
     cells: list[CellTarget],
     progress: Callable[[int], None] | None,
+    on_draw: Callable[[], None] | None = None,
 ) -> list[pd.DataFrame]:
     t0 = time.perf_counter()
     runs: list[_CellRows] = []
@@ -129,6 +136,8 @@ def _evaluate_locked(
             sum(len(r.done) for r in runs),
             sum(len(r.order) for r in runs),
         ) from None
+    if on_draw is not None and req.report and req.grid is None:
+        on_draw()
     return [_finish(req, run, out, cell, t0) for run, (out, cell) in zip(runs, cells, strict=True)]
 
 

@@ -68,16 +68,20 @@ def run_experiment(
     resume: bool = False,
     on_done: Callable[[RunSummary], None] | None = None,
     on_start: Callable[[int], None] | None = None,
+    on_draw: Callable[[], None] | None = None,
 ) -> ExperimentRun:
     """Execute the plan and draw its figures from the CSVs just written (under the
     folder's lock, so that figures it no longer draws are moved aside); a geometry suite
     (``experiment.checks = "geometry"``) also writes its verdicts before the figures.
     ``on_start`` is called once the folder is locked and checked, with the number of
-    runs a resume keeps (``runs.execute``)."""
+    runs a resume keeps (``runs.execute``); ``on_draw`` once the runs are done, before
+    the figures are drawn."""
     tables: list[pd.DataFrame] = []
     suite = bool(p.runs) and p.runs[0].config.experiment.checks == "geometry"
 
     def draw(out: Path) -> list[Path]:
+        if on_draw is not None:
+            on_draw()
         if suite:
             tables.append(write_geometry(p, pd.read_csv(out / "summary.csv")))
         return draw_all(out)
