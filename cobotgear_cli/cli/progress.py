@@ -14,6 +14,8 @@ import typer
 
 #: Seconds between two progress lines outside a terminal (the promise is "at least every 10 s").
 HEARTBEAT_S = 5.0
+#: Seconds between two redraws of a terminal bar's label with the simulated time.
+LABEL_PERIOD_S = 0.5
 
 
 class Updater(Protocol):
@@ -111,6 +113,7 @@ class StartedProgress:
         self.label, self.total, self.on_start = label, total, on_start
         self._cm = None
         self._bar: Updater | None = None
+        self._drawn = 0.0  # when a terminal bar's label was last redrawn
 
     def update(self, n: int) -> None:
         if self._bar is None:
@@ -120,6 +123,20 @@ class StartedProgress:
             self._bar = self._cm.__enter__()
         elif n:
             self._bar.update(n)
+            if isinstance(self._bar, _Lines):
+                self._bar.phase = ""  # the simulated time was that of a finished run
+
+    def sim_time(self, what: str, t_s: float, timeout_s: float) -> None:
+        """The simulated time of the run in progress (``study/road.py`` ``RunClock``):
+        ``label: 0/1, sim 12.3 of 60 s, 15 s`` in the next line; a terminal bar's label
+        at most every ``LABEL_PERIOD_S``."""
+        text = f"{what} {t_s:.1f} of {timeout_s:g} s"
+        bar = self._bar
+        if isinstance(bar, _Lines):
+            bar.phase = text
+        elif bar is not None and time.monotonic() - self._drawn >= LABEL_PERIOD_S:
+            self._drawn = time.monotonic()
+            self._relabel(text)
 
     def phase(self, text: str) -> None:
         """Say what the command does now that the count is complete (``drawing figures``):
@@ -128,7 +145,12 @@ class StartedProgress:
         if isinstance(bar, _Lines):
             bar.phase = text
             typer.echo(bar.line(), err=True)
-        elif bar is not None and hasattr(bar, "render_progress"):
+        else:
+            self._relabel(text)
+
+    def _relabel(self, text: str) -> None:
+        bar = self._bar
+        if bar is not None and hasattr(bar, "render_progress"):  # click's progress bar
             bar.label = f"{self.label} ({text})"
             bar.render_progress()
 

@@ -93,6 +93,7 @@ def _experiment(req: ExperimentRequest, workers_max: int) -> None:
             on_done=lambda _s: bar.update(1),
             on_start=bar.update,
             on_draw=lambda: bar.phase("drawing figures"),
+            on_time=bar.sim_time,
         )
     finally:
         bar.close()

@@ -79,12 +79,15 @@ class _Episode:
         self.human = HumanPlacer(world, hand, forearm, self.scene, grip, every_step)
         self.task = TaskRun(cfg.task, plan, hand.end_s if self.human.carries else 0.0)
         self.trace = TraceRecorder(self.model.n_joints, points.columns)
+        self.on_time = opts.on_time
 
     def run(self) -> RunOutcome:
         sim = self.spec.config.sim
         dt = 1.0 / sim.physics_hz
         n_tick, n_trace = sim.steps_per_tick, sim.steps_per_trace
-        max_steps = math.ceil(self.spec.config.task.timeout_s * sim.physics_hz)
+        timeout_s = self.spec.config.task.timeout_s
+        max_steps = math.ceil(timeout_s * sim.physics_hz)
+        on_time = self.on_time
         world, human, contacts = self.world, self.human, self.contacts
         step, t = 0, 0.0
         loop_start = time.perf_counter()
@@ -102,6 +105,8 @@ class _Episode:
                 self._tick(t)
             if need_trace:
                 self._record(t)
+                if on_time is not None:
+                    on_time(t, timeout_s)
             self.media.at_step(step, human.true_hand)
             if self.task.done:
                 break

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,10 +27,16 @@ class RunSpec:
     config_hash: str = ""  # study/identity.py: what determines the run's numbers
 
 
+#: Told the simulated time and the task's timeout (s) at every trace sample: a plain
+#: callable, for a progress display in the same process.
+SimClock = Callable[[float, float], None]
+
+
 @dataclass(frozen=True, slots=True)
 class SimOptions:
     """How to run a spec: replacements for the configured hand motion, tracker and push law
-    (tests and benches), the baseline without the human, and what to render."""
+    (tests and benches), the baseline without the human, what to render, and who is told
+    the simulated time (``on_time``)."""
 
     hand: HandMotion | None = None
     tracker: Tracker | None = None
@@ -37,6 +44,7 @@ class SimOptions:
     human_present: bool = True
     snapshot: bool = False
     animate: bool = True
+    on_time: SimClock | None = None
 
 
 @dataclass(frozen=True, slots=True)

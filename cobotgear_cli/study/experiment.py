@@ -15,6 +15,7 @@ from cobotgear_cli.config import load_config
 from cobotgear_cli.errors import ConfigError
 from cobotgear_cli.report.figures import draw_all
 from cobotgear_cli.study.geometry import write_geometry
+from cobotgear_cli.study.road import RunClock
 from cobotgear_cli.study.runs import ExperimentResult, Plan, execute, finished_rows, plan
 
 
@@ -69,13 +70,15 @@ def run_experiment(
     on_done: Callable[[RunSummary], None] | None = None,
     on_start: Callable[[int], None] | None = None,
     on_draw: Callable[[], None] | None = None,
+    on_time: RunClock | None = None,
 ) -> ExperimentRun:
     """Execute the plan and draw its figures from the CSVs just written (under the
     folder's lock, so that figures it no longer draws are moved aside); a geometry suite
     (``experiment.checks = "geometry"``) also writes its verdicts before the figures.
     ``on_start`` is called once the folder is locked and checked, with the number of
     runs a resume keeps (``runs.execute``); ``on_draw`` once the runs are done, before
-    the figures are drawn."""
+    the figures are drawn; ``on_time`` the simulated time of an in-process run
+    (``study/road.py`` ``RunClock``)."""
     tables: list[pd.DataFrame] = []
     suite = bool(p.runs) and p.runs[0].config.experiment.checks == "geometry"
 
@@ -87,6 +90,12 @@ def run_experiment(
         return draw_all(out)
 
     result = execute(
-        p, workers=workers, on_done=on_done, resume=resume, draw=draw, on_start=on_start
+        p,
+        workers=workers,
+        on_done=on_done,
+        resume=resume,
+        draw=draw,
+        on_start=on_start,
+        on_time=on_time,
     )
     return ExperimentRun(result, result.figures, tables[0] if tables else None)

@@ -4,6 +4,7 @@ outcome out. ``run``, ``sweep``, ``evaluate``, ``faults``, ``bench``, ``calibrat
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from cobotgear_cli.analysis.metrics import RunSummary, summarize
@@ -11,6 +12,10 @@ from cobotgear_cli.sim.loop import simulate
 from cobotgear_cli.sim.outcome import RunOutcome, RunSpec, SimOptions
 
 __all__ = ["RunResult", "RunSpec", "simulate_run"]
+
+#: Told which simulation of a run is stepping ("sim", or "baseline sim" for the task
+#: without the human), its simulated time and its timeout (s); in-process only.
+RunClock = Callable[[str, float, float], None]
 
 
 @dataclass(frozen=True, slots=True)
@@ -28,14 +33,23 @@ def simulate_run(
     sweep: str = "",
     snapshot: bool = False,
     with_baseline: bool = False,
+    on_time: RunClock | None = None,
 ) -> RunResult:
     """Simulate ``spec`` (and, with ``with_baseline``, the same task without the human) and
-    summarize it. ``snapshot`` renders the scene picture of the first frame."""
-    outcome = simulate(spec, SimOptions(snapshot=snapshot))
+    summarize it. ``snapshot`` renders the scene picture of the first frame; ``on_time``
+    is told the simulated time of each (``RunClock``)."""
+    outcome = simulate(spec, SimOptions(snapshot=snapshot, on_time=_clock(on_time, "sim")))
     baseline = None
     if with_baseline:
-        baseline = simulate(spec, SimOptions(human_present=False, animate=False))
+        clock = _clock(on_time, "baseline sim")
+        baseline = simulate(spec, SimOptions(human_present=False, animate=False, on_time=clock))
     return RunResult(summarize(outcome, sweep, baseline), outcome, baseline)
+
+
+def _clock(on_time: RunClock | None, what: str) -> Callable[[float, float], None] | None:
+    if on_time is None:
+        return None
+    return lambda t, timeout: on_time(what, t, timeout)
 
 
 def simulate_baseline(spec: RunSpec) -> RunResult:

@@ -43,7 +43,7 @@ from cobotgear_cli.study.outdir import (
     stale_runs,
 )
 from cobotgear_cli.study.resume import finished_summary_rows
-from cobotgear_cli.study.road import RunResult, RunSpec, simulate_run
+from cobotgear_cli.study.road import RunClock, RunResult, RunSpec, simulate_run
 from cobotgear_cli.study.writing import write_run, write_summary
 
 #: Figures the runs write themselves (not drawn from the CSVs): never stale.
@@ -188,16 +188,16 @@ def _get(cfg: ExperimentConfig, dotted: str) -> object:
 
 
 class _Job:
-    """A picklable call of the road for one run of a plan."""
+    """A picklable call of the road for one run of a plan (``on_time``: in-process only)."""
 
-    def __init__(self, sweep: str):
-        self.sweep = sweep
+    def __init__(self, sweep: str, on_time: RunClock | None = None):
+        self.sweep, self.on_time = sweep, on_time
 
     def __call__(self, spec: RunSpec) -> RunResult:
         cfg = spec.config
         is_task = cfg.task.kind != "point_to_point"
         baseline = is_task or cfg.experiment.checks == "geometry"
-        return simulate_run(spec, self.sweep, snapshot=is_task, with_baseline=baseline)
+        return simulate_run(spec, self.sweep, is_task, baseline, self.on_time)
 
 
 def finished_rows(p: Plan) -> dict[str, dict]:
@@ -213,6 +213,7 @@ def execute(
     resume: bool = False,
     draw: Callable[[Path], list[Path]] | None = None,
     on_start: Callable[[int], None] | None = None,
+    on_time: RunClock | None = None,
 ) -> ExperimentResult:
     """Simulate every run of the plan and write the output contract under ``p.out_dir``.
 
@@ -222,24 +223,27 @@ def execute(
     into ``DIR/stale/``. Holds the folder's lock throughout. Ctrl-C raises
     :class:`RunInterrupted` after the finished runs are saved. ``on_start`` is called
     once the folder is locked and found to be this command's (or new), with the number
-    of runs kept.
+    of runs kept; ``on_time`` is told the simulated time when the runs are simulated in
+    this process (one worker, or one run to do).
     """
     out = p.out_dir
     with output_lock(out):
         check_owner(out, p.experiment, p.sweep)
         recover(out / "runs")
-        return _execute_locked(p, workers, (on_done, on_start), resume, draw)
+        return _execute_locked(p, workers, (on_done, on_start, on_time), resume, draw)
 
 
 def _execute_locked(
     p: Plan,
     workers: int,
-    calls: tuple[Callable[[RunSummary], None] | None, Callable[[int], None] | None],
+    calls: tuple[
+        Callable[[RunSummary], None] | None, Callable[[int], None] | None, RunClock | None
+    ],
     resume: bool,
     draw: Callable[[Path], list[Path]] | None,
 ) -> ExperimentResult:
     out = p.out_dir
-    on_done, on_start = calls
+    on_done, on_start, on_time = calls
     rows: dict[str, dict] = finished_rows(p) if resume else {}
     kept = len(rows)
     if on_start is not None:
@@ -255,7 +259,9 @@ def _execute_locked(
         if rows:
             write_summary(out, rows, order)
         try:
-            for spec, res in run_ordered(_Job(p.sweep), todo, workers):
+            here = min(workers, len(todo)) <= 1  # run_ordered: in this process
+            job = _Job(p.sweep, on_time if here else None)
+            for spec, res in run_ordered(job, todo, workers):
                 write_run(out, spec, res, p.sweep)
                 rows[spec.run_id] = res.summary.as_row()
                 new.append(res.summary)
