@@ -78,3 +78,21 @@ def test_evaluate_with_set_runs_and_resume_with_other_values_keeps_nothing(tmp_p
     assert again.returncode == 0 and "kept 1 row(s)" in again.stdout, again.stdout
     other = cli(*EVAL, "--set", "task.timeout_s=19", "--out", out, "--resume")
     assert other.returncode == 0 and "kept 0 row(s)" in other.stdout, other.stdout
+
+
+@pytest.mark.parametrize("task", ["triangle", "pick-and-place"])
+@pytest.mark.parametrize("distribution", ["crossing", "legacy"])
+def test_every_key_an_episode_draws_is_one_set_refuses(task, distribution):
+    """What --set refuses is what the episodes override (else a --set would be silently
+    undone by some episodes); a key they never draw stays allowed (the control)."""
+    from cobotgear_cli.study.episodes import episode_keys, episode_seed, episode_values
+
+    own = episode_keys()
+
+    def covered(key: str) -> bool:
+        return any(key == k or key.startswith(k + ".") for k in own)
+
+    for i in range(30):
+        values, _worst, _kind = episode_values(task, episode_seed(0, i), distribution)
+        assert all(covered(k) for k, _v in values), [k for k, _ in values if not covered(k)]
+    assert not covered("controller.d_at") and not covered("task.timeout_s")
