@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import time
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -15,6 +15,8 @@ from cobotgear_cli.cli.options import (
     DEFAULT_WORKERS,
     DEFAULT_WORKERS_MAX,
     SEED_MAX,
+    ConfigOpt,
+    EvalSetOpt,
     ResumeOpt,
     WorkersMaxOpt,
     WorkersOpt,
@@ -23,6 +25,9 @@ from cobotgear_cli.cli.options import (
 )
 from cobotgear_cli.cli.progress import PhaseProgress, StartedProgress, progress
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES
+
+if TYPE_CHECKING:
+    from cobotgear_cli.study.request import EvaluationRequest
 
 
 @boundary
@@ -99,6 +104,8 @@ def evaluate(
             "paper's setup), elbow, shoulder, head",
         ),
     ] = "hand",
+    config: ConfigOpt = None,
+    set_: EvalSetOpt = None,
 ) -> None:
     """Randomized, paired episodes per controller: collision rates, clearance, overhead."""
     from cobotgear_cli.study.evaluate import evaluate as run_evaluation
@@ -113,6 +120,7 @@ def evaluate(
     fields = dict(task=task, episodes=episodes, controllers=names, seed=seed, workers=workers)
     fields |= dict(out=out, distribution=distribution)
     fields |= dict(tracked=tuple(n.strip() for n in tracked.split(",")))
+    fields |= dict(config=config, sets=tuple(set_ or ()))
     command = evaluation_command(fields)
     # refuses a bad request here, before the progress bar: one line on bad input
     req = EvaluationRequest(
@@ -120,9 +128,13 @@ def evaluate(
     )
     check_out(out)
     t0 = time.perf_counter()
-    bar = StartedProgress("episodes", total)  # appears once the output folder is checked
+    # appears once the output folder is checked, after the number of runs and an estimate
+    bar = StartedProgress("episodes", total, lambda kept: _announce(req, kept))
     try:
-        df = run_grid(req, bar.update) if cells else run_evaluation(req, bar.update)
+        if cells:
+            df = run_grid(req, bar.update)
+        else:
+            df = run_evaluation(req, bar.update, lambda: bar.phase("drawing figures"))
     finally:
         bar.close()
     wall = time.perf_counter() - t0
@@ -143,6 +155,37 @@ def evaluate(
     ran = len(df) - kept
     rate = f"{ran / wall:.2f} episodes/s with {workers} workers" if ran else "nothing to rerun"
     typer.echo(f"{len(df)} rows in {out}/evaluation.csv, {wall:.1f} s ({rate})")
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    if seconds < 5400:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+def _n(count: int, word: str) -> str:
+    return f"{count} {word}{'' if count == 1 else 's'}"
+
+
+def _announce(req: EvaluationRequest, kept: int) -> None:
+    """One line on stderr before the progress: the runs to do and the expected wall time."""
+    from cobotgear_cli.study.estimate import SECONDS_PER_RUN, estimate
+
+    e = estimate(req, kept)
+    shape = f"{_n(req.episodes, 'episode')} x {_n(len(req.controllers), 'controller')}"
+    shape += f" x {_n(req.grid.size, 'cell')}" if req.grid else ""
+    runs = f"{_n(e.runs, 'run')} ({shape}{f', {kept} kept by --resume' if kept else ''})"
+    runs += f" + {_n(e.baselines, 'baseline run')}"
+    if req.scheduler:
+        typer.echo(f"evaluate: {runs} on the Dask scheduler {req.scheduler}", err=True)
+        return
+    typer.echo(
+        f"evaluate: {runs}, about {_duration(e.seconds)} with {e.parallel} worker(s) "
+        f"(estimate: {SECONDS_PER_RUN:g} s per run per worker, measured on 2 cores)",
+        err=True,
+    )
 
 
 @boundary

@@ -78,25 +78,32 @@ class _CellRows:
         return pd.DataFrame([self.done[k] for k in keys], columns=EVAL_COLUMNS)
 
 
-def evaluate(req: EvaluationRequest, progress: Callable[[int], None] | None = None) -> pd.DataFrame:
+def evaluate(
+    req: EvaluationRequest,
+    progress: Callable[[int], None] | None = None,
+    on_draw: Callable[[], None] | None = None,
+) -> pd.DataFrame:
     """Run the paired episodes of ``req`` (study/episodes.py) and write evaluation.csv,
     comparison.csv/.md and (with ``req.report``) the figures under ``req.out``; returns the
     evaluation table, whose ``attrs["kept"]`` counts the rows ``req.resume`` kept (same
     ``config_hash``, file matching ``evaluation.manifest.json``). ``progress`` is called
-    with 0 once the folder is locked and checked, then with 1 per episode. Holds the
+    once the folder is locked and checked with the number of rows kept (0 without
+    ``req.resume``), then with 1 per episode; ``on_draw`` before the figures are drawn. Holds the
     folder's lock throughout. With ``req.grid``, the first cell's table
     (:func:`evaluate_cells` gives them all)."""
-    return evaluate_cells(req, progress)[0]
+    return evaluate_cells(req, progress, on_draw)[0]
 
 
 def evaluate_cells(
-    req: EvaluationRequest, progress: Callable[[int], None] | None = None
+    req: EvaluationRequest,
+    progress: Callable[[int], None] | None = None,
+    on_draw: Callable[[], None] | None = None,
 ) -> list[pd.DataFrame]:
     """:func:`evaluate` for every cell of ``req`` (one without a grid) in one batch of
     jobs, so that the workers stay busy across cells; one evaluation table per cell, in
     order. Every cell's folder is locked for the whole batch. Every cell faces the same
     humans (the crossing distribution plans them against the task file's nominal path, not
-    the cell's)."""
+    the cell's, nor that of ``req.config`` and ``req.sets``)."""
     cells = req.cells()
     with ExitStack() as stack:
         for out, _cell in cells:
@@ -106,15 +113,14 @@ def evaluate_cells(
             tables = [out / name for name in TABLES]
             grown = [out / name for name in GROWN]
             stack.enter_context(rewriting(out, describe(None), (), tables, grown))
-        if progress:
-            progress(0)
-        return _evaluate_locked(req, cells, progress)
+        return _evaluate_locked(req, cells, progress, on_draw)
 
 
 def _evaluate_locked(
     req: EvaluationRequest,
     cells: list[CellTarget],
     progress: Callable[[int], None] | None,
+    on_draw: Callable[[], None] | None = None,
 ) -> list[pd.DataFrame]:
     t0 = time.perf_counter()
     runs: list[_CellRows] = []
@@ -123,12 +129,16 @@ def _evaluate_locked(
         rows = _CellRows(out, episode_jobs(req, cell), req.resume)
         runs.append(rows)
         # the baseline is one more job, first, so that it overlaps the episodes; without a
-        # cell, the crossing distribution's nominal run is that baseline, simulated already
-        if req.distribution != "legacy" and not cell:
-            rows.base = nominal_task_time(req.task)
+        # cell, --config or --set, the crossing distribution's nominal run is that
+        # baseline, simulated already
+        if _own_baseline(req, cell):
+            base = (None if req.config is None else str(req.config), tuple(req.sets))
+            jobs.append(BaselineJob(k, req.task, cell, base))
         else:
-            jobs.append(BaselineJob(k, req.task, cell))
+            rows.base = nominal_task_time(req.task)
         jobs += [EpisodeJob(k, e) for e in rows.todo]
+    if progress:
+        progress(sum(r.kept for r in runs))
     try:
         for job, result in run_ordered(run_job, jobs, req.workers, req.scheduler):
             done = job.record(runs[job.cell], result)
@@ -141,7 +151,22 @@ def _evaluate_locked(
             sum(len(r.done) for r in runs),
             sum(len(r.order) for r in runs),
         ) from None
+    if on_draw is not None and req.report and req.grid is None:
+        on_draw()
     return [_finish(req, run, out, cell, t0) for run, (out, cell) in zip(runs, cells, strict=True)]
+
+
+def _own_baseline(req: EvaluationRequest, cell: tuple[tuple[str, Any], ...]) -> bool:
+    """Whether the evaluation of ``cell`` simulates its own baseline: with a grid cell,
+    ``--config``, ``--set`` or the legacy distribution (else it is the crossing
+    distribution's nominal run, simulated once per process)."""
+    plain = not cell and req.config is None and not req.sets
+    return req.distribution == "legacy" or not plain
+
+
+def baseline_runs(req: EvaluationRequest) -> int:
+    """The baseline simulations that :func:`evaluate_cells` adds to ``req.runs``."""
+    return sum(_own_baseline(req, cell) for _out, cell in req.cells())
 
 
 def _finish(
@@ -156,6 +181,8 @@ def _finish(
     df["overhead_s"] = df["task_time_s"].astype(float) - run.base
     meta: dict[str, Any] = {"distribution": req.distribution, "tracked_points": list(req.tracked)}
     meta |= {"cell": dict(cell)} if cell else {}
+    meta |= {"config": str(req.config)} if req.config is not None else {}
+    meta |= {"sets": list(req.sets)} if req.sets else {}
     _write_tables(req, out, df, run.base, meta)
     if not cell and (len(df) > run.kept or not (out / RUN_RECORD).is_file()):
         # how the last invocation that ran rows ran (untracked but for the long ones)
