@@ -154,6 +154,11 @@ class StartedProgress:
             bar.label = f"{self.label} ({text})"
             bar.render_progress()
 
+    def line(self) -> str:
+        """The progress line as it would print now ("" before the first update, or in a
+        terminal, where a bar draws itself)."""
+        return self._bar.line() if isinstance(self._bar, _Lines) else ""
+
     def close(self) -> None:
         if self._cm is not None:
             self._cm.__exit__(None, None, None)

@@ -13,7 +13,7 @@ import time
 import pandas as pd
 
 from tests.cli.test_failures import ROOT, assert_clean_failure, cli
-from tests.study.test_lock import _holder
+from tests.study.test_lock import start_holder
 
 RUN = ("run", "point-to-point")
 
@@ -82,7 +82,7 @@ def test_figures_refuses_a_sweep_killed_midway(tmp_path):
 
 def test_figures_takes_the_folders_lock(tmp_path):
     out = tmp_path / "busy"
-    holder = _holder(out)
+    holder = start_holder(out)
     try:
         assert_clean_failure(cli("figures", str(out)), f"PID {holder.pid}")
     finally:

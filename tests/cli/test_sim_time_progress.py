@@ -11,11 +11,11 @@ def test_the_line_shows_the_simulated_time_against_the_timeout(capsys, monkeypat
     monkeypatch.setattr(progress, "_is_terminal", lambda: False)
     bar = progress.StartedProgress("triangle run", 1)
     bar.update(0)
-    assert "sim" not in bar._bar.line()  # the control: before the loop reports
+    assert "sim" not in bar.line()  # the control: before the loop reports
     bar.sim_time("sim", 12.34, 60.0)
-    assert bar._bar.line().startswith("triangle run: 0/1, sim 12.3 of 60 s, ")
+    assert bar.line().startswith("triangle run: 0/1, sim 12.3 of 60 s, ")
     bar.update(1)  # the run is done: its time is no longer shown
-    assert "sim" not in bar._bar.line()
+    assert "sim" not in bar.line()
     bar.close()
     assert capsys.readouterr().err.startswith("triangle run: 0/1, 0 s")
 

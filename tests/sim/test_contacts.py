@@ -16,7 +16,7 @@ from cobotgear_cli.study.writing import write_run
 def in_path(tmp_path, controller):
     cfg = load_config("point-to-point", values={"controller.kind": controller})
     runs = plan(cfg, tmp_path, sweep="d_at", values=[0.2]).runs
-    return next(s for s in runs if s.run_id == "in_path__theta45__dat0.2")
+    return next(s for s in runs if s.scenario.name == "in_path")
 
 
 @pytest.fixture(scope="module")

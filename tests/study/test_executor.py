@@ -19,7 +19,7 @@ from cobotgear_cli.study.executor import check_scheduler, run_ordered
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _alive(pid: int) -> bool:
+def alive(pid: int) -> bool:
     """Running (a zombie, reparented to a PID 1 that does not reap, counts as dead)."""
     try:
         state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
@@ -28,7 +28,7 @@ def _alive(pid: int) -> bool:
     return state not in ("Z", "X")
 
 
-def _children(pid: int) -> list[int]:
+def children_of(pid: int) -> list[int]:
     try:
         text = Path(f"/proc/{pid}/task/{pid}/children").read_text()
     except FileNotFoundError:
@@ -36,7 +36,7 @@ def _children(pid: int) -> list[int]:
     return [int(p) for p in text.split()]
 
 
-def _wait(pred, timeout_s: float) -> bool:
+def wait_until(pred, timeout_s: float) -> bool:
     end = time.monotonic() + timeout_s
     while time.monotonic() < end:
         if pred():
@@ -49,8 +49,8 @@ def _kill_and_watch(parent: subprocess.Popen, workers: list[int]) -> list[int]:
     """SIGKILL ``parent``; the workers still running 5 s later."""
     parent.send_signal(signal.SIGKILL)
     parent.wait(timeout=10)
-    _wait(lambda: not any(_alive(p) for p in workers), 5.0)
-    return [p for p in workers if _alive(p)]
+    wait_until(lambda: not any(alive(p) for p in workers), 5.0)
+    return [p for p in workers if alive(p)]
 
 
 POOL_SCRIPT = textwrap.dedent(
@@ -78,8 +78,8 @@ def test_pool_workers_die_with_a_killed_parent(with_initializer):
     )
     try:
         assert parent.stdout is not None and parent.stdout.readline().strip() == "ready"
-        assert _wait(lambda: len(_children(parent.pid)) >= 2, 10.0)
-        workers = _children(parent.pid)
+        assert wait_until(lambda: len(children_of(parent.pid)) >= 2, 10.0)
+        workers = children_of(parent.pid)
         survivors = _kill_and_watch(parent, workers)
     finally:
         if parent.poll() is None:
@@ -102,8 +102,8 @@ def test_a_killed_sweep_leaves_no_worker_behind(tmp_path):
         cwd=ROOT,
     )
     try:
-        assert _wait(lambda: len(_children(parent.pid)) >= 2, 60.0), "no workers started"
-        workers = _children(parent.pid)
+        assert wait_until(lambda: len(children_of(parent.pid)) >= 2, 60.0), "no workers started"
+        workers = children_of(parent.pid)
         survivors = _kill_and_watch(parent, workers)
     finally:
         if parent.poll() is None:

@@ -11,7 +11,7 @@ import subprocess
 import sys
 import time
 
-from tests.study.test_executor import ROOT, _alive, _children, _wait
+from tests.study.test_executor import ROOT, alive, children_of, wait_until
 
 VALUES = "0.1,0.12,0.14,0.16,0.18,0.2,0.22,0.24,0.26,0.28,0.3"
 
@@ -37,8 +37,8 @@ def _interrupted_sweep(tmp_path, presses: int) -> tuple[int | None, str, list[in
     )
     workers: list[int] = []
     try:
-        assert _wait(lambda: len(_children(parent.pid)) >= 2, 60.0), "no workers started"
-        workers = _children(parent.pid)
+        assert wait_until(lambda: len(children_of(parent.pid)) >= 2, 60.0), "no workers started"
+        workers = children_of(parent.pid)
         time.sleep(1.0)
         for _ in range(presses):
             os.killpg(parent.pid, signal.SIGINT)
@@ -52,8 +52,8 @@ def _interrupted_sweep(tmp_path, presses: int) -> tuple[int | None, str, list[in
         if parent.poll() is None:
             os.killpg(parent.pid, signal.SIGKILL)
             parent.wait()
-    _wait(lambda: not any(_alive(p) for p in workers), 5.0)
-    left = [p for p in workers if _alive(p)]
+    wait_until(lambda: not any(alive(p) for p in workers), 5.0)
+    left = [p for p in workers if alive(p)]
     for pid in left:
         os.kill(pid, signal.SIGKILL)
     return code, err, left

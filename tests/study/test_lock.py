@@ -20,7 +20,7 @@ HOLD = (
 )
 
 
-def _holder(out: Path) -> subprocess.Popen:
+def start_holder(out: Path) -> subprocess.Popen:
     proc = subprocess.Popen(
         [sys.executable, "-c", HOLD, str(out)], stdout=subprocess.PIPE, text=True, env=ENV
     )
@@ -30,7 +30,7 @@ def _holder(out: Path) -> subprocess.Popen:
 
 def test_a_second_command_is_refused_at_once_naming_the_holder(tmp_path):
     out = tmp_path / "x"
-    holder = _holder(out)
+    holder = start_holder(out)
     try:
         with pytest.raises(OutputBusy, match=f"PID {holder.pid}"), output_lock(out):
             pass
@@ -50,7 +50,7 @@ def test_a_second_command_is_refused_at_once_naming_the_holder(tmp_path):
 
 
 def test_the_lock_is_per_folder(tmp_path):
-    holder = _holder(tmp_path / "a")
+    holder = start_holder(tmp_path / "a")
     try:
         with output_lock(tmp_path / "b"):  # another folder is free
             pass
