@@ -37,8 +37,8 @@ format: $(STAMP) ## ruff format and autofix
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
-test: lint ## ruff, then the pytest suite
-	$(BIN)/pytest
+test: lint ## ruff, then the pytest suite (two processes: pytest-xdist)
+	$(BIN)/pytest -n 2
 
 reproduce-figures: $(STAMP) ## run every experiment and write results/ (figures, CSVs, results/README.md)
 	$(BIN)/cobotgear reproduce --out results
