@@ -33,15 +33,13 @@ from cobotgear_cli.outputs import atomic_write_text
 from cobotgear_cli.study.lock import LOCK_NAME
 from cobotgear_cli.study.outdir import (
     INCOMPLETE_MARK,
+    OWNER_FILES,
     STALE,
     incomplete_owner,
     move_stale,
     stale_dest,
 )
 
-#: The files that make a folder a cobotgear command's (experiment.json: run and sweep;
-#: evaluation.json: evaluate; claims.csv: the root of reproduce).
-OWNER_FILES = ("experiment.json", "evaluation.json", "claims.csv")
 _PACKAGE = Path(__file__).resolve().parents[1]
 
 

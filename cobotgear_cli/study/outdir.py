@@ -30,6 +30,8 @@ def _describe(experiment: str, sweep: str) -> str:
 
 #: the file only the root of a ``cobotgear reproduce`` output holds
 REPRODUCE_MARK = "claims.csv"
+#: The files that make a folder a cobotgear command's: run and sweep, evaluate, reproduce.
+OWNER_FILES = ("experiment.json", "evaluation.json", REPRODUCE_MARK)
 
 
 #: The mark a command keeps in its folder until it finishes (``study/folder.py``).
