@@ -8,9 +8,11 @@ the simulation resolves: its clock ticks in physics steps of 1/240 s (4.2 ms) an
 samples every 50 ms, so 1 us already exceeds it; a distance's sub-micrometre digits depend
 on the order of floating-point operations, not on the physics.
 
-A value is rounded to 6 decimals with NumPy (``np.round``) and written in its shortest
-round-trip form (``0.074025``, ``45.0``); ``-0.0`` becomes ``0.0``. ``decimals=None`` keeps
-the exact value (only for inputs, e.g. the gains of ``calibrate``'s candidates).
+A value is rounded to 6 decimals with NumPy (``np.round``) and written with exactly 6
+decimals (``0.074025``, ``45.000000``, ``0.000009``, never ``9e-06``); ``-0.0`` becomes
+``0.000000``; NaN is an empty field. Integers stay integers (``3``). ``decimals=None``
+keeps the exact value in its shortest round-trip form (only for inputs, e.g. the gains of
+``calibrate``'s candidates).
 """
 
 from __future__ import annotations
@@ -45,6 +47,20 @@ def quantize_frame(df: pd.DataFrame, decimals: int | None = CSV_DECIMALS) -> pd.
     return out
 
 
+def _fixed(value: object, decimals: int) -> object:
+    """A float of an object column as its fixed-decimal text (NaN as an empty field)."""
+    if isinstance(value, float):
+        return "" if math.isnan(value) else f"{value:.{decimals}f}"
+    return value
+
+
 def csv_text(df: pd.DataFrame, decimals: int | None = CSV_DECIMALS) -> str:
-    """The CSV text of ``df`` at the tool's precision (no index, ``\\n`` line ends)."""
-    return quantize_frame(df, decimals).to_csv(index=False, lineterminator="\n")
+    """The CSV text of ``df`` at the tool's precision (no index, ``\\n`` line ends): every
+    float with exactly ``decimals`` places, or its shortest form when ``decimals`` is None."""
+    if decimals is None:
+        return df.to_csv(index=False, lineterminator="\n")
+    out = quantize_frame(df, decimals)
+    for col in out.columns:
+        if out[col].dtype == object:
+            out[col] = [_fixed(v, decimals) for v in out[col].tolist()]
+    return out.to_csv(index=False, lineterminator="\n", float_format=f"%.{decimals}f")

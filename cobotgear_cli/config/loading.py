@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import difflib
 import tomllib
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -110,10 +110,12 @@ def load_config(
     name_or_path: str | Path,
     overrides: list[str] | tuple[str, ...] = (),
     values: Mapping[str, Any] | None = None,
+    read_by: Sequence[str] | None = None,
 ) -> ExperimentConfig:
     """Load an experiment TOML, apply ``--set`` items (``overrides``, strings from the
     command line) and then ``values`` (dotted key -> value, from inside the program);
-    raise ConfigError if bad."""
+    raise ConfigError if bad, or if a ``--set`` key is one that none of the controllers
+    ``read_by`` reads (default: the config's own ``controller.kind``)."""
     path = experiment_path(name_or_path)
     if not path.is_file():
         known = sorted(p.stem for p in experiments_dir().glob("*.toml"))
@@ -125,7 +127,7 @@ def load_config(
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError(f"{path}: cannot read: {exc}") from None
     _resolve_paths(data, path.resolve().parent)
-    return config_from_dict(data, str(path), overrides, values)
+    return config_from_dict(data, str(path), overrides, values, read_by)
 
 
 #: Config keys that name a file: a relative path is resolved against the folder of the
@@ -149,9 +151,10 @@ def config_from_dict(
     source: str,
     overrides: list[str] | tuple[str, ...] = (),
     values: Mapping[str, Any] | None = None,
+    read_by: Sequence[str] | None = None,
 ) -> ExperimentConfig:
     """Validate a config mapping (after applying ``--set`` items, then ``values``) into
-    ExperimentConfig."""
+    ExperimentConfig; ``read_by`` as in :func:`load_config`."""
     data = _deep_copy(data)
     src: Source = (source,)
     set_keys: list[str] = []
@@ -165,7 +168,7 @@ def config_from_dict(
         _apply(data, key, _deep_copy(value))
         src = (f"{source} with {key}",)
     config = _validate(data, src)
-    check_used(config, set_keys)
+    check_used(config, set_keys, read_by)
     return config
 
 

@@ -1,16 +1,19 @@
 """Refusing ``--set`` items that change nothing: an empty table, or a key the chosen
 experiment does not read (``task.laps`` on point-to-point, ``human.reaches`` with a static
-hand, ``scene.*`` outside pick and place). The human keys are those each motion kind
-declares it reads (``config/motions.py``). A silently ignored override would let a user
-believe they ran something they did not."""
+hand, ``scene.*`` outside pick and place), or a ``[controller]`` key that none of the
+chosen controllers reads (``controller.d_at`` with ``ssm``). The human keys are those each
+motion kind declares it reads (``config/motions.py``), the controller keys those each
+controller declares (``controller/registry.py``, ``READS``). A silently ignored override
+would let a user believe they ran something they did not."""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 from cobotgear_cli.config.motions import MOTION_SECTIONS
 from cobotgear_cli.config.schema import ExperimentConfig
+from cobotgear_cli.controller.registry import READS
 from cobotgear_cli.errors import ConfigError, Key
 
 Used = Callable[[ExperimentConfig], bool]
@@ -67,9 +70,34 @@ def _matches(key: str, prefix: str) -> bool:
     return key == prefix or key.startswith(prefix + ".")
 
 
-def check_used(config: ExperimentConfig, keys: list[str]) -> None:
-    """ConfigError naming the first key of ``keys`` that ``config`` does not read."""
+def unread_controller_key(key: str, controllers: Sequence[str]) -> str | None:
+    """Why none of ``controllers`` reads the dotted ``key`` (``controller.x``), or None
+    when one of them does (or the key is not a controller parameter)."""
+    name = key.removeprefix("controller.")
+    if name == key or name == "kind":
+        return None
+    known = [c for c in controllers if c in READS]
+    if not known or any(_matches_any(name, READS[c]) for c in known):
+        return None
+    if len(known) == 1:
+        return f"the controller {known[0]} does not read it"
+    return f"the controllers {', '.join(known)} do not read it"
+
+
+def _matches_any(name: str, reads: frozenset[str]) -> bool:
+    return any(_matches(r, name) for r in reads)
+
+
+def check_used(
+    config: ExperimentConfig, keys: list[str], controllers: Sequence[str] | None = None
+) -> None:
+    """ConfigError naming the first key of ``keys`` that ``config`` does not read, or
+    that none of ``controllers`` reads (default: the config's own ``controller.kind``)."""
+    chosen = (config.controller.kind,) if controllers is None else tuple(controllers)
     for key in keys:
+        why_not = unread_controller_key(key, chosen)
+        if why_not is not None:
+            raise ConfigError(Key("set"), f" {key}: {why_not}, so it would change nothing")
         for prefix, used, why in rules():
             if _matches(key, prefix) and not used(config):
                 raise ConfigError(

@@ -94,8 +94,9 @@ def write_kinds(out: Path, df: pd.DataFrame) -> pd.DataFrame:
 
 
 def redraw_evaluation(results_dir: Path) -> list[Path]:
-    """The figure and the per-kind tables of an evaluation directory from its
-    evaluation.csv alone (``cobotgear figures DIR``)."""
+    """The figure, the comparison and the per-kind tables of an evaluation directory from
+    its evaluation.csv alone (``cobotgear figures DIR``): the same bytes as the evaluation
+    wrote, since both compute them from the written (6-decimal) rows."""
     path = results_dir / "evaluation.csv"
     df = read_csv(path, REDRAW_COLUMNS)
     for col in (*REDRAW_COLUMNS, *NEWER_COLUMNS):
@@ -113,8 +114,12 @@ def redraw_evaluation(results_dir: Path) -> list[Path]:
         if not df[col].astype(str).str.lower().isin(("true", "false", "1", "0")).all():
             raise InputFileError(f"{path}: column {col} must be True or False")
     write_kinds(results_dir, df)
-    drawn = draw_evaluation(df, comparison(df), results_dir)
-    return [*drawn, results_dir / "kinds.csv", results_dir / "kinds.md"]
+    cmp = comparison(df)
+    atomic_write_csv(results_dir / "comparison.csv", cmp)
+    atomic_write_text(results_dir / "comparison.md", comparison_markdown(cmp))
+    drawn = draw_evaluation(df, cmp, results_dir)
+    tables = ("kinds.csv", "kinds.md", "comparison.csv", "comparison.md")
+    return [*drawn, *(results_dir / name for name in tables)]
 
 
 def draw_evaluation(df: pd.DataFrame, cmp: pd.DataFrame, out: Path) -> list[Path]:

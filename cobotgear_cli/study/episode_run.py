@@ -10,6 +10,7 @@ from typing import Any, Protocol
 from cobotgear_cli.analysis.comparison import rms_jerk
 from cobotgear_cli.analysis.metrics import MODE_TIME_COLUMNS
 from cobotgear_cli.config import ExperimentConfig, load_config
+from cobotgear_cli.controller.registry import CONTROLLER_NAMES
 from cobotgear_cli.study.episodes import Episode
 from cobotgear_cli.study.identity import config_hash
 from cobotgear_cli.study.road import RunSpec, simulate_baseline, simulate_run
@@ -43,9 +44,15 @@ EVAL_COLUMNS = [
 ]
 
 
+#: The ``--set`` items of an evaluation are checked against its controllers once, by
+#: the request; an episode's own controller (or the baseline's ``none``) need not read them.
+READ_ONCE = CONTROLLER_NAMES
+
+
 def episode_config(ep: Episode) -> ExperimentConfig:
-    """The episode's experiment file, its ``--set`` items, then its own overrides."""
-    return load_config(ep.config or ep.task, ep.sets, values=ep.overrides())
+    """The episode's experiment file, its ``--set`` items, then its own overrides (the
+    items were checked against the evaluation's controllers once, ``study/request.py``)."""
+    return load_config(ep.config or ep.task, ep.sets, values=ep.overrides(), read_by=READ_ONCE)
 
 
 def episode_hash(ep: Episode) -> str:
@@ -95,7 +102,8 @@ def baseline_time(
     cell's overrides when there is one, from ``base`` (an experiment file, None: the
     task's, and ``--set`` items)."""
     path, sets = base
-    cfg = load_config(path or task, sets, values={**dict(cell), "controller.kind": "none"})
+    values = {**dict(cell), "controller.kind": "none"}
+    cfg = load_config(path or task, sets, values=values, read_by=READ_ONCE)
     spec = RunSpec("baseline", task, cfg.human.scenarios()[0], cfg, 0)
     return simulate_baseline(spec).summary.task_time_s
 

@@ -23,6 +23,7 @@ import pandas as pd
 from cobotgear_cli.analysis.comparison import comparison
 from cobotgear_cli.errors import Interrupted
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_json
+from cobotgear_cli.precision import quantize_frame
 from cobotgear_cli.study.episode_run import (
     EVAL_COLUMNS,
     BaselineJob,
@@ -177,8 +178,11 @@ def _finish(
     t0: float,
 ) -> pd.DataFrame:
     """One cell's tables (and, outside a grid, its run record); its evaluation table."""
-    df = run.frame()
+    # the tables are computed from the rows as written (6 decimals), so that a resumed
+    # evaluation (kept rows read back from the CSV) gives the same comparison bytes
+    df = quantize_frame(run.frame())
     df["overhead_s"] = df["task_time_s"].astype(float) - run.base
+    df = quantize_frame(df)
     meta: dict[str, Any] = {"distribution": req.distribution, "tracked_points": list(req.tracked)}
     meta |= {"cell": dict(cell)} if cell else {}
     meta |= {"config": str(req.config)} if req.config is not None else {}

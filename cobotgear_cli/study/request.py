@@ -16,7 +16,7 @@ from cobotgear_cli.config.human_body import (
     check_tracked_points,
 )
 from cobotgear_cli.config.loading import SET, parse_set, with_values
-from cobotgear_cli.config.relevance import leaf_keys
+from cobotgear_cli.config.relevance import leaf_keys, unread_controller_key
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES
 from cobotgear_cli.errors import ConfigError, Key, RequestError
 from cobotgear_cli.sim.setup import human_motion
@@ -162,7 +162,7 @@ def _check_base(req: EvaluationRequest) -> None:
             _check_set_key(req, leaf)
     if req.config is None and not req.sets:
         return
-    cfg = load_config(req.config or req.task, req.sets)
+    cfg = load_config(req.config or req.task, req.sets, read_by=req.controllers)
     if cfg.experiment.name != req.task:
         raise RequestError(
             "config",
@@ -176,7 +176,13 @@ def _check_cells(req: EvaluationRequest) -> None:
     """Every grid cell's config, before any simulation (the error names the cell)."""
     if req.grid is None:
         return
-    base = load_config(req.config or req.task, req.sets)
+    for key in req.grid.keys:
+        why_not = unread_controller_key(key, req.controllers)
+        if why_not is not None:
+            raise RequestError(
+                "grid", Key("grid"), f" {key}: {why_not}, so every cell would be the same run"
+            )
+    base = load_config(req.config or req.task, req.sets, read_by=req.controllers)
     for cell in req.grid.cells():
         try:
             with_values(base, dict(cell.values))
@@ -190,7 +196,9 @@ def _check_first_episode(req: EvaluationRequest, cell: tuple[tuple[str, Any], ..
     first = episode_jobs(req, cell, episodes=1)
     if req.tracked != DEFAULT_TRACKED:
         values = {k: v for k, v in first[0].overrides().items() if k != TRACKED}
-        human = load_config(req.config or req.task, req.sets, values=values).human
+        human = load_config(
+            req.config or req.task, req.sets, values=values, read_by=req.controllers
+        ).human
         try:
             check_tracked_points(req.tracked, human.body, human.forearm)
         except TrackedPointsError as exc:

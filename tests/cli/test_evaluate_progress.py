@@ -22,7 +22,7 @@ def test_the_estimate_counts_episodes_controllers_cells_and_baselines():
     sets = EvaluationRequest("triangle", 2, ("none",), sets=("task.timeout_s=20",))
     assert estimate(sets).baselines == 1
     grid = EvaluationRequest(
-        "triangle", 2, ("none",), grid=parse_grid(["controller.d_at=0.15,0.25"])
+        "triangle", 2, ("cobotgear",), grid=parse_grid(["controller.d_at=0.15,0.25"])
     )
     assert (estimate(grid).runs, estimate(grid).baselines) == (4, 2)
 

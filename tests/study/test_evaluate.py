@@ -8,8 +8,10 @@ import pytest
 from cobotgear_cli.analysis.comparison import wilson
 from cobotgear_cli.cli.flags import evaluation_command
 from cobotgear_cli.errors import Interrupted
+from cobotgear_cli.precision import quantize_frame
 from cobotgear_cli.study.episodes import episode_seed, episode_values
 from cobotgear_cli.study.evaluate import evaluate as run_evaluate
+from cobotgear_cli.study.redraw import redraw
 from cobotgear_cli.study.request import EvaluationRequest
 
 CTRLS = ("none", "cobotgear")
@@ -49,6 +51,25 @@ def test_same_seed_same_csv_across_workers_and_resume(tmp_path):
     assert len(pd.read_csv(part)) == 2
     df = evaluate("triangle", 2, CTRLS, part.parent, seed=1, workers=1, resume=True)
     assert df.attrs["kept"] == 2 and part.read_bytes() == a
+    # the tables computed from the rows are the same bytes too (issue 22, item 13)
+    for name in ("comparison.csv", "comparison.md", "kinds.csv"):
+        assert (part.parent / name).read_bytes() == (tmp_path / "one" / name).read_bytes()
+    # and `cobotgear figures` rewrites them from evaluation.csv alone, the same bytes
+    (part.parent / "comparison.csv").unlink()
+    (part.parent / "comparison.md").write_text("edited")
+    redraw(part.parent)
+    for name in ("comparison.csv", "comparison.md"):
+        assert (part.parent / name).read_bytes() == (tmp_path / "one" / name).read_bytes()
+
+
+def test_tables_come_from_the_rows_as_written():
+    """A statistic of full-precision rows can round differently from the same statistic of
+    the rows read back from the CSV (a resumed evaluation): -0.044525 against -0.044524 in
+    the issue. The evaluation computes its tables from the 6-decimal rows."""
+    full = pd.Series([4.9e-7, 8.9e-5])  # clearances, m: the first is written 0.000000
+    written = pd.Series(quantize_frame(pd.DataFrame({"x": full}))["x"])
+    p5 = [round(float(s.quantile(0.05)), 6) for s in (full, written)]
+    assert p5[0] != p5[1]  # the negative control: where the bytes came from matters
 
 
 def _stop_after(n):

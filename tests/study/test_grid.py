@@ -87,14 +87,14 @@ def test_parse_refusals_name_the_key(items, needle):
 
 
 def test_cell_values_are_validated_like_the_config():
-    check_grid("triangle", 1, ("none",), parse_grid(["controller.d_at=0.15,0.3"]))  # control
+    check_grid("triangle", 1, ("cobotgear",), parse_grid(["controller.d_at=0.15,0.3"]))  # control
     for bad, needle in [
         ("controller.d_at=0.15,abc", "controller.d_at"),
         ("controller.d_at=0.05,0.2", "must be greater than d_act"),
         ("controller.theta_obs_deg=45,200", "theta_obs_deg"),
     ]:
         with pytest.raises(RequestError) as exc:
-            check_grid("triangle", 1, ("none",), parse_grid([bad]))
+            check_grid("triangle", 1, ("cobotgear",), parse_grid([bad]))
         assert exc.value.key == "grid"
         assert "--grid cell c" in message(exc.value) and needle in str(exc.value)
     with pytest.raises(ConfigError, match="choose from"):

@@ -26,7 +26,16 @@ from cobotgear_cli.study.request import EvaluationRequest
             "human.tracked_points",
             "--tracked hand,head with --distribution legacy: human.tracked_points: 'head' has",
         ),
-        ({"grid": parse_grid(["controller.d_at=0.05"])}, "grid", "--grid cell c0_d_at=0.05: "),
+        (
+            {"grid": parse_grid(["controller.d_at=0.05"]), "controllers": ("cobotgear",)},
+            "grid",
+            "--grid cell c0_d_at=0.05: ",
+        ),
+        (
+            {"grid": parse_grid(["controller.d_at=0.15,0.3"])},
+            "grid",
+            "--grid controller.d_at: the controller none does not read it",
+        ),
     ],
 )
 def test_a_bad_request_is_refused_with_its_key(fields, key, line):
@@ -42,7 +51,7 @@ def test_a_good_request_and_its_cells():
     req = EvaluationRequest(episodes=2, controllers=("none", "cobotgear"))  # control
     assert req.cells() == [(req.out, ())] and req.runs == 4
     grid = EvaluationRequest(
-        episodes=1, controllers=("none",), grid=parse_grid(["controller.d_at=0.15,0.3"])
+        episodes=1, controllers=("cobotgear",), grid=parse_grid(["controller.d_at=0.15,0.3"])
     )
     assert [o.name for o, _ in grid.cells()] == ["c0_d_at=0.15", "c1_d_at=0.3"]
     assert grid.runs == 2
