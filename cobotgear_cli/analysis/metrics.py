@@ -183,14 +183,28 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
     )
 
 
+#: The modes whose commands go to the motors through ``speedj`` at
+#: ``robot.joint_accel_radps2`` (``sim/ticks.py``): free drive (the admittance) and the
+#: protective stop (its own ramp) set the joint speeds at once and have no speedj ramp.
+SPEEDJ_MODES = frozenset(Mode) - {Mode.FREE_DRIVE, Mode.PROTECTIVE_STOP}
+
+
 def max_joint_accel(trace: pd.DataFrame) -> float:
-    """The largest joint acceleration (rad/s^2) between consecutive trace rows."""
+    """The largest joint acceleration (rad/s^2) while speedj commands the arm: the change of
+    the simulated joint speeds between consecutive trace rows over their time step, over
+    the intervals whose first row's mode (the mode commanding the interval) is one of
+    :data:`SPEEDJ_MODES`; NaN when there is no such interval. The ramp changes the leading
+    joint's speed by at most ``robot.joint_accel_radps2`` per second, so the value is that
+    acceleration while the joints follow their motors (a contact's push can exceed it)."""
     if len(trace) < 2:
         return float("nan")
     t = trace["t"].to_numpy()
     dq = trace[joint_columns_in(trace.columns, "dq")].to_numpy()
+    speedj = trace["mode"].isin([m.value for m in SPEEDJ_MODES]).to_numpy()[:-1]
+    if not speedj.any():
+        return float("nan")
     acc = np.abs(np.diff(dq, axis=0)) / np.diff(t)[:, None]
-    return float(acc.max())
+    return float(acc[speedj].max())
 
 
 def max_speed_while_lost(trace: pd.DataFrame, stop_bound_s: float) -> float:

@@ -1,7 +1,13 @@
 """The robot's joint velocity motors as UR's ``speedj`` drives them: a velocity target
 reached with the leading joint accelerating at a given rate (all joints together, along a
-straight line in joint-velocity space), advanced once at the command and once after each
-physics step; ``inf`` sets the target at once."""
+straight line in joint-velocity space); ``inf`` sets the target at once.
+
+The ramp advances exactly once per physics step, after the step (``World.step``), so that
+:attr:`Motors.velocity` is always what drives the next step. A command does not advance it
+itself: the step right after a command runs at the velocity the last advance gave, and the
+joints then change by ``accel * dt`` per step, ``accel`` rad/s^2 over any stretch of steps.
+(Advancing at the command too, as before, gave 13 advances per 12 steps of a trace period:
+the ramp ran at 13/12 of its rate, 1.517 rad/s^2 for 1.4.)"""
 
 from __future__ import annotations
 
@@ -35,7 +41,10 @@ class Motors:
         """Move the target to ``dq_radps`` (rad/s) at ``accel_radps2`` (rad/s^2)."""
         self._target = np.asarray(dq_radps, dtype=float).copy()
         self._accel = accel_radps2
-        self.advance()
+        if math.isinf(accel_radps2):
+            self.advance()  # no ramp: the next step runs at the target
+        else:  # the ramp advances after each physics step (World.step)
+            self.ramping = bool(np.any(self._target != self._motor))
 
     def advance(self) -> None:
         """One physics step of the ramp toward the target."""
