@@ -56,21 +56,44 @@ class JointCommand(NamedTuple):
     manipulability: float
 
 
+#: Beyond this angle (cos below it, about 154 deg) the axis comes from the symmetric part
+#: of R: the antisymmetric part, 2 sin(angle) n, vanishes at 180 deg and loses the axis.
+_COS_NEAR_PI = -0.9
+
+
 def orientation_error(rot_in_base: np.ndarray, rot_goal_in_base: np.ndarray) -> Vec3:
-    """Rotation vector (rad, base frame) that turns ``rot_in_base`` into the goal rotation."""
+    """Rotation vector (rad, base frame) that turns ``rot_in_base`` into the goal rotation:
+    log(R) of R = R_goal R^T, angle in [0, pi], so that exp(result) = R.
+
+    Near and at 180 degrees the axis n comes from (R + R^T) / 2 - cos(angle) I
+    = (1 - cos(angle)) n n^T (its largest column, normalised), signed by the antisymmetric
+    part where that is not zero; at exactly 180 degrees n and -n are both right.
+    """
     r = (rot_goal_in_base @ rot_in_base.T).tolist()
     cos_a = max(-1.0, min(1.0, 0.5 * (r[0][0] + r[1][1] + r[2][2] - 1.0)))
     axis = (r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1])
     sin2 = norm(axis)  # = 2 sin(angle)
     angle = math.atan2(0.5 * sin2, cos_a)
+    if cos_a < _COS_NEAR_PI:
+        return _near_pi(r, cos_a, axis, angle)
     if sin2 < 1e-9:
-        if cos_a > 0.0:
-            return (0.0, 0.0, 0.0)
-        # 180 degrees: the axis from the diagonal
-        d = [math.sqrt(max((r[i][i] + 1.0) / 2.0, 0.0)) for i in range(3)]
-        return (math.pi * d[0], math.pi * d[1], math.pi * d[2])
+        return (0.0, 0.0, 0.0)
     k = angle / sin2
     return (axis[0] * k, axis[1] * k, axis[2] * k)
+
+
+def _near_pi(r: list[list[float]], cos_a: float, axis: Vec3, angle: float) -> Vec3:
+    """:func:`orientation_error` for angles near pi, from the symmetric part of ``r``."""
+    b = [
+        [0.5 * (r[i][j] + r[j][i]) - (cos_a if i == j else 0.0) for j in range(3)] for i in range(3)
+    ]
+    i = max(range(3), key=lambda k: b[k][k])
+    col = (b[0][i], b[1][i], b[2][i])  # (1 - cos) n_i n, the best-conditioned column
+    length = norm(col)
+    n = (col[0] / length, col[1] / length, col[2] / length)
+    if n[0] * axis[0] + n[1] * axis[1] + n[2] * axis[2] < 0.0:
+        n = (-n[0], -n[1], -n[2])
+    return (angle * n[0], angle * n[1], angle * n[2])
 
 
 def damping(manipulability: float, lambda_max: float, w0: float) -> float:

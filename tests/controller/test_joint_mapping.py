@@ -137,3 +137,57 @@ def test_singularity_scale_thresholds():
     assert np.isclose(singularity_scale(j, 17.0, 90.0), 0.5)
     j[5, 5] = 1e-3
     assert singularity_scale(j, 17.0, 90.0) == 0.0
+
+
+def _exp3(w):
+    """Rodrigues: the rotation matrix of rotation vector ``w`` (plain NumPy)."""
+    w = np.asarray(w, dtype=float)
+    a = float(np.linalg.norm(w))
+    if a < 1e-15:
+        return np.eye(3)
+    k = np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]]) / a
+    return np.eye(3) + np.sin(a) * k + (1.0 - np.cos(a)) * (k @ k)
+
+
+def test_orientation_error_keeps_the_axis_signs_at_180_degrees():
+    import pinocchio as pin
+
+    n = np.array([1.0, -1.0, 0.0]) / np.sqrt(2.0)
+    r = pin.exp3(np.pi * n)
+    w = np.array(orientation_error(np.eye(3), r))
+    assert np.allclose(pin.exp3(w), r, atol=1e-12)  # rotates back to R
+    assert np.allclose(np.abs(w), np.abs(pin.log3(r)))
+    assert w[0] * w[1] < 0.0  # the sign pin.log3 keeps: (2.22, -2.22, 0) or its negative
+    # negative control: the old branch's (pi |n_x|, pi |n_y|, pi |n_z|) is another rotation
+    old = np.pi * np.abs(n)
+    assert not np.allclose(pin.exp3(old), r, atol=1e-3)
+
+
+_UNIT = st.tuples(*[st.floats(-1.0, 1.0)] * 3).filter(
+    lambda v: np.linalg.norm(v) > 0.1 and sum(abs(c) > 1e-3 for c in v) >= 2  # not an axis
+)
+
+
+@given(_UNIT, st.one_of(st.just(np.pi), st.floats(np.pi - 1e-3, np.pi), st.floats(2.5, np.pi)))
+def test_orientation_error_rotates_back_like_pin_log3_near_and_at_pi(direction, angle):
+    import pinocchio as pin
+
+    n = np.array(direction) / np.linalg.norm(direction)
+    r0 = _exp3(0.3 * np.array([0.2, -0.5, 0.8]))  # from a general orientation
+    r = _exp3(angle * n) @ r0
+    w = np.array(orientation_error(r0, r))
+    goal = r @ r0.T
+    assert np.allclose(pin.exp3(w), goal, atol=1e-9)
+    assert np.allclose(pin.exp3(pin.log3(goal)), goal, atol=1e-9)
+    assert abs(np.linalg.norm(w) - np.linalg.norm(pin.log3(goal))) < 1e-9
+    if angle < np.pi - 1e-6:  # away from exactly pi, log is unique
+        assert np.allclose(w, pin.log3(goal), atol=1e-7)
+
+
+@given(_UNIT, st.floats(1e-6, 2.8))
+def test_orientation_error_equals_pin_log3_below_the_near_pi_branch(direction, angle):
+    import pinocchio as pin
+
+    n = np.array(direction) / np.linalg.norm(direction)
+    goal = _exp3(angle * n)
+    assert np.allclose(orientation_error(np.eye(3), goal), pin.log3(goal), atol=1e-9)
