@@ -99,8 +99,13 @@ class HumanConfig(_Model):
         return motion_section(self.motion, self)
 
     def scenarios(self) -> tuple[Placement, ...]:
+        """The runs' hand scenarios: ``custom`` (``human.position``) or each of
+        ``[[human.placements]]`` for the kinds that place the hand there (``static``);
+        one scenario named after the motion kind for the others, which ignore the
+        placements (a moving hand on point-to-point is not ``in_path``/``beside_path``)."""
+        placing = self.motion in kinds_reading("placements")
         if self.position is not None:
             return (Placement(name="custom", position=self.position),)
-        if self.placements:
+        if self.placements and placing:
             return self.placements
         return (Placement(name=self.motion, position=self.rest),)
