@@ -9,7 +9,6 @@ from itertools import pairwise
 import numpy as np
 import pandas as pd
 
-from cobotgear_cli.analysis.arrival import arrival_time
 from cobotgear_cli.analysis.outcome import OutcomeView
 from cobotgear_cli.analysis.pfl import summarize_contacts
 from cobotgear_cli.controller import Mode
@@ -65,6 +64,8 @@ class RunSummary:
     free_drive_push_impulse_ns: float = 0.0
     guiding_contacts: int = 0
     stalled: bool = False
+    #: ran to ``task.timeout_s`` without reaching the last goal at rest (stalled runs too)
+    timed_out: bool = False
     controller: str = ""
     human_motion: str = "static"
     config_hash: str = ""
@@ -88,17 +89,13 @@ def deviation_from_segment(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> 
 
 
 def _duration(outcome: OutcomeView) -> float:
-    """Time to reach the goal within ``task.goal_tolerance_m`` (interpolated on the trace);
-    the simulated time of the run when it never gets there."""
-    cfg = outcome.spec.config
-    tr = outcome.trace
-    t = arrival_time(
-        tr["t"].to_numpy(),
-        tr[["tcp_x", "tcp_y", "tcp_z"]].to_numpy(),
-        np.array(cfg.task.goal),
-        cfg.task.goal_tolerance_m,
-    )
-    return round(t, 6) if t == t else outcome.progress.duration_s
+    """The control tick at which the last goal was first within ``task.goal_tolerance_m``
+    and at rest (``tasks/run.py``), for a run that reached it; the simulated time of the
+    run (its timeout) for one that did not (stalled or timed out)."""
+    progress = outcome.progress
+    if progress.reached_goal and len(progress.goals_reached_s) >= progress.goal_count:
+        return round(progress.goals_reached_s[-1], 6)
+    return progress.duration_s
 
 
 #: The summary's ``time_<mode>_s`` columns, one per controller mode, in the enum's order.
@@ -172,6 +169,7 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
         free_drive_push_impulse_ns=round(outcome.progress.push_impulse_ns, 6),
         guiding_contacts=outcome.contacts.guiding_events,
         stalled=outcome.progress.stalled,
+        timed_out=outcome.progress.timed_out,
         controller=c.kind,
         human_motion=cfg.human.motion,
         config_hash=spec.config_hash,

@@ -46,7 +46,13 @@ class TaskConfig(_Model):
     waypoints: tuple[Vec3, ...] = ()
     laps: int = Field(1, ge=1, le=1000)
     goal_tolerance_m: float = Field(0.01, gt=0.0, le=0.2)
-    settle_tolerance_m: float = Field(0.002, gt=0.0, le=0.2)
+    rest_speed_mps: float = Field(
+        0.005,
+        gt=0.0,
+        le=0.2,
+        description="the TCP is at rest below this speed; the last goal is reached within "
+        "goal_tolerance_m and at rest (tasks/run.py), m/s",
+    )
     timeout_s: float = Field(30.0, gt=0.0, le=3600.0)
     stall_time_s: float = Field(
         8.0,

@@ -170,7 +170,7 @@ class _Episode:
         task = self.task
         final_err = task.final_error_m(self.model.kinematics(q).tcp_in_base)
         progress = TaskProgress(
-            reached_goal=task.succeeded(final_err),
+            reached_goal=task.succeeded(),
             duration_s=round(t, 9),
             final_error_m=final_err,
             goals_reached_s=tuple(task.reached_s),
@@ -178,6 +178,7 @@ class _Episode:
             objects_placed=placed[0],
             human_objects_placed=placed[1],
             stalled=task.stalled,
+            timed_out=not task.done,
             push_impulse_ns=self.free_drive.impulse_ns,
         )
         cfg = self.spec.config

@@ -60,7 +60,12 @@ class ContactCounts:
 
 @dataclass(frozen=True, slots=True)
 class TaskProgress:
-    """How far the task got: goals reached (s), final error (m), placed objects."""
+    """How far the task got: goals reached (s), final error (m), placed objects.
+
+    ``reached_goal``: the last goal reached within ``task.goal_tolerance_m`` and at rest
+    (``tasks/run.py``), not stalled; ``duration_s``: the simulated time at which the run
+    ended (the timeout when the task was not done); ``timed_out``: the run ran to
+    ``task.timeout_s`` without its task done (a stalled run too: it holds to the end)."""
 
     reached_goal: bool
     duration_s: float
@@ -70,6 +75,7 @@ class TaskProgress:
     objects_placed: int | None = None
     human_objects_placed: int | None = None
     stalled: bool = False
+    timed_out: bool = False
     push_impulse_ns: float = 0.0  # integral of the free-drive push force, N s
 
 

@@ -2,6 +2,20 @@
 
 The loop (``sim/loop.py``) feeds it the TCP at every control tick and applies the action
 of each goal reached (suction on or off) to the scene; this module knows no physics.
+
+Arrival (docs/interpretation.md, I25a): an intermediate goal is passed within
+``task.goal_tolerance_m``; the last one is reached when the TCP is within
+``task.goal_tolerance_m`` of it *and at rest*, its speed below ``task.rest_speed_mps``,
+at a control tick. The run ends there (or, for a pick-and-place person still at work,
+once they are done), whatever the distance within the tolerance: a TCP held at rest
+5 mm short by a hand near the goal has arrived; it does not wait for a tighter settle to
+the timeout.
+
+Stalls (I25b): when the distance to the current goal has not shrunk by
+``task.stall_progress_m`` for ``task.stall_time_s`` (while not within the tolerance), the
+run is stalled and the robot *holds*: its goal becomes the TCP position at the stall,
+with zero goal velocity, and the episode is simulated on to ``task.timeout_s`` with the
+controller (and its safety modes) still running. A stalled run never reaches its goal.
 """
 
 from __future__ import annotations
@@ -11,16 +25,11 @@ import numpy as np
 from cobotgear_cli.config import TaskConfig
 from cobotgear_cli.tasks.plan import Action, TaskPlan
 
-#: Below this TCP speed (m/s) the TCP counts as settled on the last goal.
-SETTLED_SPEED_MPS = 0.005
-
 
 class TaskRun:
-    """Goals in order: an intermediate goal is reached within ``task.goal_tolerance_m``,
-    the last one once settled within ``task.settle_tolerance_m``; the run is done when the
-    last is reached and ``human_end_s`` has passed (a pick-and-place person finishing
-    their own objects), or stalled: the distance to the current goal has not shrunk by
-    ``task.stall_progress_m`` for ``task.stall_time_s`` (while not at the goal)."""
+    """Goals in order (the rules in the module docstring): ``done`` once the last is
+    reached at rest and ``human_end_s`` has passed (a pick-and-place person finishing
+    their own objects); ``stalled`` runs hold their pose to the timeout."""
 
     def __init__(self, task: TaskConfig, plan: TaskPlan, human_end_s: float = 0.0):
         self.task, self.plan = task, plan
@@ -32,12 +41,14 @@ class TaskRun:
         self.reached_s: list[float] = []
         self.reached = False
         self.stalled = False
+        self.stalled_s = float("nan")  # the tick at which the run stalled
         self._best_err = float("inf")
         self._progress_t = 0.0
 
     @property
     def done(self) -> bool:
-        return self.reached or self.stalled
+        """The episode can end: the last goal reached at rest (a stalled run holds on)."""
+        return self.reached
 
     @property
     def action(self) -> Action:
@@ -45,14 +56,16 @@ class TaskRun:
         return self.plan.actions[self.index]
 
     def advance(self, t: float, tcp: np.ndarray, v_tcp: np.ndarray) -> Action:
-        """One control tick at TCP ``tcp`` moving at ``v_tcp``: mark the goal reached (the
-        last one once settled) and take the next one. Returns the action of the
+        """One control tick at TCP ``tcp`` moving at ``v_tcp`` (m/s): mark the goal reached
+        (the last one at rest) and take the next one. Returns the action of the
         intermediate goal just reached (None when none was, or it has none)."""
+        if self.stalled:  # holding the pose of the stall
+            return None
         task = self.task
         done: Action = None
         err = float(np.linalg.norm(tcp - self.goal))
         if self.index == len(self.goals) - 1:
-            if err < task.settle_tolerance_m and float(np.linalg.norm(v_tcp)) < SETTLED_SPEED_MPS:
+            if err < task.goal_tolerance_m and self.at_rest(v_tcp):
                 if len(self.reached_s) < len(self.goals):
                     self.reached_s.append(t)
                 self.reached = t >= self.human_end_s
@@ -62,22 +75,27 @@ class TaskRun:
             self.index += 1
             self.goal = self.goals[self.index]
             self._best_err, self._progress_t = float("inf"), t
-        self._watch_progress(t, err)
+        self._watch_progress(t, err, tcp)
         return done
 
-    def _watch_progress(self, t: float, err: float) -> None:
+    def at_rest(self, v_tcp: np.ndarray) -> bool:
+        """The TCP speed is below ``task.rest_speed_mps``."""
+        return float(np.linalg.norm(v_tcp)) < self.task.rest_speed_mps
+
+    def _watch_progress(self, t: float, err: float, tcp: np.ndarray) -> None:
         task = self.task
         if err < self._best_err - task.stall_progress_m or err < task.goal_tolerance_m:
             self._best_err = min(err, self._best_err)
             self._progress_t = t
-        elif t - self._progress_t > task.stall_time_s:
-            self.stalled = True
+        elif t - self._progress_t > task.stall_time_s and len(self.reached_s) <= self.index:
+            self.stalled, self.stalled_s = True, t
+            self.goal = np.array(tcp, dtype=float)  # hold here
+            self.goal_velocity = np.zeros(3)
 
     def final_error_m(self, tcp: np.ndarray) -> float:
         """Distance (m) from ``tcp`` to the last goal."""
         return float(np.linalg.norm(tcp - self.goals[-1]))
 
-    def succeeded(self, final_error_m: float) -> bool:
-        """Reached (or, with one goal, ended within its tolerance) and not stalled."""
-        single = len(self.goals) == 1 and final_error_m < self.task.goal_tolerance_m
-        return (self.reached or single) and not self.stalled
+    def succeeded(self) -> bool:
+        """The last goal reached at rest, and not stalled."""
+        return self.reached and not self.stalled
