@@ -8,6 +8,9 @@ the robot and the human are queried every physics step while the last clearance 
 is within ``sim.contact_check_margin_m`` (plus the distance the hand can cover in a trace
 period; ``sim/contact_book.py``). The task's progress is ``tasks/run.py``'s, the human's
 placement ``sim/human_placement.py``'s, the pictures ``sim/media.py``'s.
+
+The episode ends when the task is done (its last goal reached at rest) or at
+``task.timeout_s``; a stalled task holds its pose and runs on to the timeout.
 """
 
 from __future__ import annotations

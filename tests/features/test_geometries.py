@@ -21,9 +21,11 @@ ONE_CASE = {
 }
 
 
-def _run(tmp_path: Path, **controller):
+def _run(tmp_path: Path, timeout_s: float | None = None, **controller):
     values = dict(ONE_CASE)
     values.update({f"controller.{k}": v for k, v in controller.items()})
+    if timeout_s is not None:
+        values["task.timeout_s"] = timeout_s
     req = ExperimentRequest(name="geometries", values=values, out=tmp_path)
     done = run_experiment(plan_request(req))
     assert done.geometry is not None and (tmp_path / "geometry.md").is_file()
@@ -45,10 +47,14 @@ def test_default_controller_passes_the_trap_case(tmp_path):
     assert row["passes"], row.to_dict()
 
 
-def test_printed_c_rule_is_trapped_and_the_stall_detector_ends_it(tmp_path):
-    row = _run(tmp_path, c_rule="per_tick")  # negative control: the trap of the issue
+def test_printed_c_rule_is_trapped_and_the_stall_detector_reports_it(tmp_path):
+    # negative control: the trap of the issue. A stalled run now holds its pose and is
+    # simulated to the timeout (issue 18, item 5; tests/features/test_stall.py), so the
+    # timeout is cut to 12 s (the stall comes at about 8.8 s) to keep the test short; it
+    # used to assert that the stall detector ended the run before 15 s.
+    row = _run(tmp_path, timeout_s=12.0, c_rule="per_tick")
     assert not row["passes"] and row["stalled"]
-    assert row["duration_s"] < 15.0  # ended by the stall detector, not the 30 s timeout
+    assert row["duration_s"] == 12.0  # held to the end, not reached
 
 
 def test_a_goal_inside_the_hand_is_refused(tmp_path):
