@@ -9,7 +9,6 @@ from itertools import pairwise
 import numpy as np
 import pandas as pd
 
-from cobotgear_cli.analysis.arrival import arrival_time
 from cobotgear_cli.analysis.outcome import OutcomeView
 from cobotgear_cli.analysis.pfl import summarize_contacts
 from cobotgear_cli.controller import Mode
@@ -65,6 +64,8 @@ class RunSummary:
     free_drive_push_impulse_ns: float = 0.0
     guiding_contacts: int = 0
     stalled: bool = False
+    #: ran to ``task.timeout_s`` without reaching the last goal at rest (stalled runs too)
+    timed_out: bool = False
     controller: str = ""
     human_motion: str = "static"
     config_hash: str = ""
@@ -88,17 +89,13 @@ def deviation_from_segment(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> 
 
 
 def _duration(outcome: OutcomeView) -> float:
-    """Time to reach the goal within ``task.goal_tolerance_m`` (interpolated on the trace);
-    the simulated time of the run when it never gets there."""
-    cfg = outcome.spec.config
-    tr = outcome.trace
-    t = arrival_time(
-        tr["t"].to_numpy(),
-        tr[["tcp_x", "tcp_y", "tcp_z"]].to_numpy(),
-        np.array(cfg.task.goal),
-        cfg.task.goal_tolerance_m,
-    )
-    return round(t, 6) if t == t else outcome.progress.duration_s
+    """The control tick at which the last goal was first within ``task.goal_tolerance_m``
+    and at rest (``tasks/run.py``), for a run that reached it; the simulated time of the
+    run (its timeout) for one that did not (stalled or timed out)."""
+    progress = outcome.progress
+    if progress.reached_goal and len(progress.goals_reached_s) >= progress.goal_count:
+        return round(progress.goals_reached_s[-1], 6)
+    return progress.duration_s
 
 
 #: The summary's ``time_<mode>_s`` columns, one per controller mode, in the enum's order.
@@ -172,6 +169,7 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
         free_drive_push_impulse_ns=round(outcome.progress.push_impulse_ns, 6),
         guiding_contacts=outcome.contacts.guiding_events,
         stalled=outcome.progress.stalled,
+        timed_out=outcome.progress.timed_out,
         controller=c.kind,
         human_motion=cfg.human.motion,
         config_hash=spec.config_hash,
@@ -183,14 +181,28 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
     )
 
 
+#: The modes whose commands go to the motors through ``speedj`` at
+#: ``robot.joint_accel_radps2`` (``sim/ticks.py``): free drive (the admittance) and the
+#: protective stop (its own ramp) set the joint speeds at once and have no speedj ramp.
+SPEEDJ_MODES = frozenset(Mode) - {Mode.FREE_DRIVE, Mode.PROTECTIVE_STOP}
+
+
 def max_joint_accel(trace: pd.DataFrame) -> float:
-    """The largest joint acceleration (rad/s^2) between consecutive trace rows."""
+    """The largest joint acceleration (rad/s^2) while speedj commands the arm: the change of
+    the simulated joint speeds between consecutive trace rows over their time step, over
+    the intervals whose first row's mode (the mode commanding the interval) is one of
+    :data:`SPEEDJ_MODES`; NaN when there is no such interval. The ramp changes the leading
+    joint's speed by at most ``robot.joint_accel_radps2`` per second, so the value is that
+    acceleration while the joints follow their motors (a contact's push can exceed it)."""
     if len(trace) < 2:
         return float("nan")
     t = trace["t"].to_numpy()
     dq = trace[joint_columns_in(trace.columns, "dq")].to_numpy()
+    speedj = trace["mode"].isin([m.value for m in SPEEDJ_MODES]).to_numpy()[:-1]
+    if not speedj.any():
+        return float("nan")
     acc = np.abs(np.diff(dq, axis=0)) / np.diff(t)[:, None]
-    return float(acc.max())
+    return float(acc[speedj].max())
 
 
 def max_speed_while_lost(trace: pd.DataFrame, stop_bound_s: float) -> float:

@@ -8,6 +8,9 @@ the robot and the human are queried every physics step while the last clearance 
 is within ``sim.contact_check_margin_m`` (plus the distance the hand can cover in a trace
 period; ``sim/contact_book.py``). The task's progress is ``tasks/run.py``'s, the human's
 placement ``sim/human_placement.py``'s, the pictures ``sim/media.py``'s.
+
+The episode ends when the task is done (its last goal reached at rest) or at
+``task.timeout_s``; a stalled task holds its pose and runs on to the timeout.
 """
 
 from __future__ import annotations
@@ -170,7 +173,7 @@ class _Episode:
         task = self.task
         final_err = task.final_error_m(self.model.kinematics(q).tcp_in_base)
         progress = TaskProgress(
-            reached_goal=task.succeeded(final_err),
+            reached_goal=task.succeeded(),
             duration_s=round(t, 9),
             final_error_m=final_err,
             goals_reached_s=tuple(task.reached_s),
@@ -178,6 +181,7 @@ class _Episode:
             objects_placed=placed[0],
             human_objects_placed=placed[1],
             stalled=task.stalled,
+            timed_out=not task.done,
             push_impulse_ns=self.free_drive.impulse_ns,
         )
         cfg = self.spec.config
