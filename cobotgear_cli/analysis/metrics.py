@@ -12,6 +12,7 @@ import pandas as pd
 from cobotgear_cli.analysis.arrival import arrival_time
 from cobotgear_cli.analysis.outcome import OutcomeView
 from cobotgear_cli.analysis.pfl import summarize_contacts
+from cobotgear_cli.analysis.smoothness import smoothness
 from cobotgear_cli.controller import Mode
 from cobotgear_cli.robot.base import joint_columns_in
 
@@ -75,6 +76,11 @@ class RunSummary:
     ssm_violation_s: float = 0.0
     #: time in mode ``ssm_slow`` (s): ``ssm``, ``ssm-iso13855`` and ``cobotgear-ssm`` slowing
     time_ssm_slow_s: float = 0.0
+    #: claim C5 (analysis/smoothness.py): the smallest XY radius of curvature (m, 40 mm
+    #: arc window) and the peak TCP acceleration averaged over a control period (m/s^2),
+    #: both while avoiding; NaN for a run that never avoids
+    min_turn_radius_m: float = float("nan")
+    max_avoid_accel_mps2: float = float("nan")
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -129,6 +135,8 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
     static = cfg.human.motion == "static"
     hand = spec.scenario.position if static else (float("nan"),) * 3
     pfl = summarize_contacts(outcome.contact_events)
+    avoiding = tr["mode"].isin([Mode.AVOID_TYPE1.value, Mode.AVOID_TYPE2.value]).to_numpy()
+    smooth = smoothness(tr["t"].to_numpy(), tcp, avoiding, period)
     return RunSummary(
         run_id=spec.run_id,
         experiment=spec.experiment,
@@ -180,6 +188,8 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
         max_contact_energy_j=round(pfl.max_contact_energy_j, 9),
         pfl_exceeded=pfl.pfl_exceeded,
         ssm_violation_s=outcome.ssm_violation_s,
+        min_turn_radius_m=round(smooth.min_radius_m, 9),
+        max_avoid_accel_mps2=round(smooth.max_accel_mps2, 9),
     )
 
 

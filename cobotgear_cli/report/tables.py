@@ -45,11 +45,11 @@ def claims_markdown(claims: list[ClaimResult]) -> str:
             f"| {c.claim} | {CLAIM_TEXT[c.claim]} | {c.scenario} | "
             f"{'yes' if c.holds else '**NO**'} | {c.measured} |"
         )
-    for name in ("C1", "C2", "C3", "C4"):
+    for name in CLAIM_TEXT:
         group = [c for c in fam if c.claim == name]
         if group:
             ok = sum(c.holds for c in group)
-            worst = min(group, key=lambda c: c.margin)
+            worst = min(group, key=lambda c: (c.holds, c.margin))
             lines.append(
                 f"| {name} | {CLAIM_TEXT[name]} | {len(group)} family placements "
                 f"| {ok}/{len(group)} | worst: {worst.scenario}: {worst.measured} |"

@@ -1,5 +1,6 @@
 """Gain search on the surrogate: random search over the uncalibrated gains, scored by
-the claims C1 to C4 on the paper's placements and the placement family."""
+the claims C1 to C5 on the paper's placements and the placement family, and by the
+geometry suite's pass rule (``suite.py``)."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ import pandas as pd
 from cobotgear_cli.analysis.claims import ClaimResult, check_all
 from cobotgear_cli.controller import ControllerParams
 from cobotgear_cli.study.calibration.placements import CalibrationPlacement
+from cobotgear_cli.study.calibration.suite import suite_failures
 from cobotgear_cli.study.calibration.surrogate import run_surrogate
 
 THETAS = (35.0, 40.0, 45.0, 50.0)
@@ -22,9 +24,13 @@ D_ATS = (0.1, 0.2, 0.3)
 
 @dataclass(frozen=True, slots=True)
 class Candidate:
+    """A gain set and its surrogate score: failed checks (claims plus geometry cases),
+    the sum of the negative claim margins, and the failed geometry cases."""
+
     gains: dict[str, float | str]
     failures: int
     score: float
+    geometry_failures: int = 0
 
 
 def surrogate_summaries(
@@ -57,8 +63,13 @@ def surrogate_summaries(
                     "duration_s": r.duration_s,
                     "max_path_deviation_m": r.max_deviation_m,
                     "reached_goal": r.reached_goal and not r.free_drive,
+                    "stalled": r.stalled,
                     "contact_steps": 0,
                     "mode_switches": r.mode_switches,
+                    "min_turn_radius_m": r.min_turn_radius_m,
+                    "max_avoid_accel_mps2": r.max_avoid_accel_mps2,
+                    "mean_radial_mps": r.mean_radial_mps,
+                    "mean_rotational_mps": r.mean_rotational_mps,
                 }
                 (rows_t if sweep == "theta_obs" else rows_d).append(row)
     return pd.DataFrame(rows_t), pd.DataFrame(rows_d)
@@ -78,8 +89,10 @@ def evaluate(
     return check_all(th, da, type1, paper)
 
 
-def score(results: list[ClaimResult]) -> tuple[int, float]:
-    fails = sum(not r.holds for r in results)
+def score(results: list[ClaimResult], geometry_fails: int = 0) -> tuple[int, float]:
+    """(failed checks, penalty): failed claims plus failed geometry cases, and the sum of
+    the claims' negative margins (m; C5's is in metres of radius)."""
+    fails = sum(not r.holds for r in results) + geometry_fails
     penalty = sum(min(0.0, r.margin) for r in results if not math.isnan(r.margin))
     return fails, -penalty
 
@@ -90,14 +103,15 @@ def sample_gains(rng: np.random.Generator) -> dict[str, float | str]:
 
     return {
         "type_hysteresis_deg": round(rng.uniform(0.0, 8.0), 1),
-        "k_ca1": round(logu(3e-5, 2e-3), 7),
+        "k_ca1": round(logu(3e-5, 5e-3), 7),
         "k_ca2": round(logu(1e-3, 0.05), 7),
-        "k_ca3": round(logu(1e-3, 0.05), 7),
+        "k_ca3": round(logu(1e-4, 0.02), 7),
         "k_pc2": round(logu(5.0, 40.0), 3),
         "blend_length_m": round(rng.uniform(0.1, 0.4), 3),
         "blend": str(rng.choice(["exp_length", "exp_rate", "exp_rate_shifted"])),
         "tau_per_m": round(rng.uniform(5.0, 40.0), 2),
         "tanh_form": str(rng.choice(["elementwise", "norm"])),
+        "blend_taper_m": round(rng.uniform(0.0, 0.1), 3),
     }
 
 
@@ -109,6 +123,8 @@ def perturb(gains: dict[str, float | str], rng: np.random.Generator) -> dict[str
             out[k] = v
         elif k == "type_hysteresis_deg":
             out[k] = round(float(np.clip(v + rng.normal(0.0, 1.5), 0.0, 10.0)), 1)
+        elif k == "blend_taper_m":
+            out[k] = round(float(np.clip(v + rng.normal(0.0, 0.01), 0.0, 0.1)), 3)
         else:
             out[k] = float(f"{v * math.exp(rng.normal(0.0, 0.3)):.4g}")
     return out
@@ -116,8 +132,11 @@ def perturb(gains: dict[str, float | str], rng: np.random.Generator) -> dict[str
 
 def _job(args: tuple) -> Candidate:
     base, gains, placements, start, goal, period = args
-    fails, pen = score(evaluate(base, gains, placements, start, goal, period))
-    return Candidate(gains, fails, pen)
+    geo = len(
+        suite_failures(ControllerParams.model_validate({**base.model_dump(), **gains}), period)
+    )
+    fails, pen = score(evaluate(base, gains, placements, start, goal, period), geo)
+    return Candidate(gains, fails, pen, geo)
 
 
 def random_search(
