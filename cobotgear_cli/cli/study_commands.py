@@ -225,15 +225,22 @@ def calibrate(
     out: Annotated[Path, typer.Option("--out")] = Path("results/calibration"),
     workers: WorkersOpt = DEFAULT_WORKERS,
     workers_max: WorkersMaxOpt = DEFAULT_WORKERS_MAX,
+    pybullet_top: Annotated[
+        int, typer.Option("--pybullet-top", min=1, help="surrogate winners checked in PyBullet")
+    ] = 3,
 ) -> None:
-    """Search the uncalibrated gains against claims C1-C4 (see docs/calibration.md)."""
+    """Search the uncalibrated gains against claims C1-C5 and the geometry suite (see
+    docs/calibration.md)."""
     from cobotgear_cli.study.calibration.run import run_calibration
 
     check_out(out)
     workers = cap_workers(workers, workers_max)
     with progress("calibrate", None):
-        command = f"cobotgear calibrate --candidates {candidates} --seed {seed}"
-        run_calibration(candidates, seed, out, workers, command)
+        command = (
+            f"cobotgear calibrate --candidates {candidates} --seed {seed} "
+            f"--pybullet-top {pybullet_top}"
+        )
+        run_calibration(candidates, seed, out, workers, command, pybullet_top)
 
 
 @boundary

@@ -11,6 +11,15 @@ from cobotgear_cli.outputs import atomic_write_text
 
 README_START = "<!-- claims:start (written by `cobotgear reproduce`) -->"
 README_END = "<!-- claims:end -->"
+#: What the claims table does not say in its rows: C1-C3's finish rule and C5's measures.
+CLAIMS_NOTE = (
+    "C1-C3 hold only when every run they compare finished (not stalled, goal reached). "
+    "C5 (the paper's \"soft circular trajectory\"): on every run at d_AT >= 0.2 m, the "
+    "XY path's smallest radius of curvature while avoiding (40 mm arc window) is at "
+    "least 80 mm and the TCP acceleration while avoiding, averaged over the 100 ms "
+    "control period, at most 0.6 m/s^2 (a circle of radius r at 0.2 m/s needs "
+    "0.04 / r m/s^2: 0.5 at 80 mm; docs/calibration.md)."
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -217,13 +226,18 @@ directions (`family/`).
 
 {r.claims_md}
 
+{CLAIMS_NOTE}
+
 Per-placement numbers: `claims.csv`; per-run numbers: `*/summary.csv`.
 {section}"""
 
 
 def claims_block(r: ReportParts) -> str:
     """The block between the markers of the repository's README."""
-    block = f"{r.claims_md}\n\nGains: {r.gains}. Measured by `make reproduce-figures`."
+    block = (
+        f"{r.claims_md}\n\n{CLAIMS_NOTE}\n\n"
+        f"Gains: {r.gains}. Measured by `make reproduce-figures`."
+    )
     if r.task_claims_md:
         block += f"\n\nSections IV and V (human in the loop):\n\n{r.task_claims_md}"
     if r.fault_md:
