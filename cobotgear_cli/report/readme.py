@@ -14,7 +14,7 @@ README_END = "<!-- claims:end -->"
 #: What the claims table does not say in its rows: C1-C3's finish rule and C5's measures.
 CLAIMS_NOTE = (
     "C1-C3 hold only when every run they compare finished (not stalled, goal reached). "
-    "C5 (the paper's \"soft circular trajectory\"): on every run at d_AT >= 0.2 m, the "
+    'C5 (the paper\'s "soft circular trajectory"): on every run at d_AT >= 0.2 m, the '
     "XY path's smallest radius of curvature while avoiding (40 mm arc window) is at "
     "least 80 mm and the TCP acceleration while avoiding, averaged over the 100 ms "
     "control period, at most 0.6 m/s^2 (a circle of radius r at 0.2 m/s needs "
@@ -169,7 +169,7 @@ def _ablation(md: str) -> str:
 
 Each row switches one reading of docs/interpretation.md from the default back to the
 printed text (the last row: all of them at once) and reruns every claim above (section
-III: C1-C4 on the paper and family placements; tasks: T1-T5) and the geometry suite.
+III: C1-C5 on the paper and family placements; tasks: T1-T5) and the geometry suite.
 "Section III runs changed": runs whose summary numbers differ from the default's at all.
 
 {md}"""
@@ -235,8 +235,7 @@ Per-placement numbers: `claims.csv`; per-run numbers: `*/summary.csv`.
 def claims_block(r: ReportParts) -> str:
     """The block between the markers of the repository's README."""
     block = (
-        f"{r.claims_md}\n\n{CLAIMS_NOTE}\n\n"
-        f"Gains: {r.gains}. Measured by `make reproduce-figures`."
+        f"{r.claims_md}\n\n{CLAIMS_NOTE}\n\nGains: {r.gains}. Measured by `make reproduce-figures`."
     )
     if r.task_claims_md:
         block += f"\n\nSections IV and V (human in the loop):\n\n{r.task_claims_md}"

@@ -2,7 +2,7 @@
 text, switched back to the printed one alone, and all of them at once.
 
 Each variant reruns what the claims are checked on: section III (sweeps and the placement
-family, claims C1-C4), the two human-in-the-loop tasks (T1-T5) and the geometry suite. A
+family, claims C1-C5), the two human-in-the-loop tasks (T1-T5) and the geometry suite. A
 row gives the claims held, the geometry cases passed, and ``changed_runs``: how many
 section III runs differ from the default's in any summary number, so a reading that
 changes nothing is visible as 0. Runs go to a temporary folder; ``DIR/ablation.csv``,

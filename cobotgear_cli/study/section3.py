@@ -1,5 +1,5 @@
 """Section III of the paper as the claims see it: experiments 1 and 2 on the paper's two
-placements and on the placement family, claims C1-C4 (``reproduce`` and ``ablate``)."""
+placements and on the placement family, claims C1-C5 (``reproduce`` and ``ablate``)."""
 
 from __future__ import annotations
 
@@ -46,7 +46,7 @@ def section3_claims(
     progress: Progress | None,
     values: Mapping[str, Any] | None = None,
 ) -> tuple[ExperimentConfig, list[ClaimResult]]:
-    """Experiments 1 and 2 on the paper's placements and the family, and claims C1-C4;
+    """Experiments 1 and 2 on the paper's placements and the family, and claims C1-C5;
     ``values`` overrides config keys (the ablation's readings)."""
     cfg = load_config("point-to-point", values=values)
     fam_cfg = family_config(cfg)
