@@ -39,3 +39,15 @@ def test_surrogate_geometry_suite_by_its_pass_rule():
     # negative control: no avoidance at all drives through the hands
     failing = suite_failures(p.model_copy(update={"k_ca1": 0.0, "k_ca2": 0.0, "k_ca3": 0.0}))
     assert "side_path" in failing and "in_path" in failing
+
+
+def test_avoidance_split_on_the_paper_placements():
+    """split.csv's numbers: on in_path the rotational terms dominate the radial one."""
+    from cobotgear_cli.study.calibration.run import avoidance_split, search_placements
+
+    cfg = load_config("point-to-point")
+    paper = [p for p in search_placements(cfg) if p.paper]
+    split = avoidance_split(cfg, CURRENT_GAINS, paper)
+    assert len(split) == 14
+    row = split[(split["scenario"] == "in_path") & (split["d_at_m"] == 0.2)].iloc[0]
+    assert row["mean_rotational_mps"] > 10 * row["mean_radial_mps"] > 0.0
