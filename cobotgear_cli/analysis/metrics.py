@@ -75,6 +75,10 @@ class RunSummary:
     ssm_violation_s: float = 0.0
     #: time in mode ``ssm_slow`` (s): ``ssm``, ``ssm-iso13855`` and ``cobotgear-ssm`` slowing
     time_ssm_slow_s: float = 0.0
+    #: time in mode ``goal_blocked`` (s): holding at the standoff of an occupied goal (I26)
+    time_goal_blocked_s: float = 0.0
+    #: the same time under the name the geometry suite's ``blocked`` check reads (s)
+    goal_blocked_s: float = 0.0
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -129,6 +133,7 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
     static = cfg.human.motion == "static"
     hand = spec.scenario.position if static else (float("nan"),) * 3
     pfl = summarize_contacts(outcome.contact_events)
+    times = mode_times(modes, period)
     return RunSummary(
         run_id=spec.run_id,
         experiment=spec.experiment,
@@ -151,7 +156,8 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
         min_clearance_m=float(tr["clearance"].min()),
         contact_steps=outcome.contacts.steps,
         max_path_deviation_m=float(dev.max()),
-        **mode_times(modes, period),
+        **times,
+        goal_blocked_s=times[f"time_{Mode.GOAL_BLOCKED.value}_s"],
         mode_switches=switches,
         tracker=cfg.tracker.model,
         laps=_laps(outcome),

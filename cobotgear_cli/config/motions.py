@@ -43,15 +43,36 @@ class _Model(BaseModel):
 
 class Placement(_Model):
     """A named hand placement (centre, base frame, m); ``start`` and ``goal`` (m), when
-    given, replace the task's for this placement (the geometry suite's cases)."""
+    given, replace the task's for this placement (the geometry suite's cases).
+
+    ``human`` replaces keys of ``[human]`` for this placement alone (a geometry case with
+    a moving hand: ``{motion = "reaches", rest = [...], reaches = [...]}``); ``expect`` is
+    what the geometry suite checks the case for: ``reach`` the goal, or ``blocked``, an
+    occupied goal held off (``analysis/geometry.py``)."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9_\-]+$")
     position: Vec3
     figure: str = ""
     start: Vec3 | None = None
     goal: Vec3 | None = None
+    human: dict[str, Any] = Field(default_factory=dict)
+    expect: Literal["reach", "blocked"] = "reach"
 
     _v = field_validator("position")(hand_vec)
+
+    @field_validator("human")
+    @classmethod
+    def _own_keys(cls, v: dict[str, Any]) -> dict[str, Any]:
+        if "placements" in v:
+            raise ValueError("a placement cannot replace human.placements")
+        return v
+
+    def overrides(self) -> dict[str, Any]:
+        """The dotted config keys this placement replaces (task start and goal, human)."""
+        out: dict[str, Any] = {
+            f"task.{k}": list(v) for k, v in (("start", self.start), ("goal", self.goal)) if v
+        }
+        return out | {f"human.{k}": v for k, v in self.human.items()}
 
     @field_validator("start", "goal")
     @classmethod

@@ -7,6 +7,8 @@ n_RO = (x_O - x_R) / d_RO:
 
 - eqs. (1)-(2): v_PC = xdot_G - k_PC1 tanh(k_PC2 e), e = x_R - x_G (m/s; position.py);
 - Fig. 2: the mode from d_RO and the angle between the TCP velocity and n_RO (modes.py);
+  free drive from the robot-to-hand surface gap (``free_drive_distance``, I27; surface.py);
+- an occupied goal: hold at the standoff (``goal_guard``, I26; goal_guard.py);
 - eqs. (4)-(12) type 1, (14)-(15) type 2: v_rep = v_R + k_rep F_rep (m/s; repulsive.py);
 - eqs. (13), (16): v = v_PC (1 - w) + v_rep w, |v| <= v_max (m/s; blend.py);
 - eqs. (3), (13), (16): qdot from v by damped least squares (rad/s; base.py).
@@ -22,12 +24,14 @@ import numpy as np
 
 from cobotgear_cli.controller.base import SafeController
 from cobotgear_cli.controller.blend import blend_velocity, blend_weight
+from cobotgear_cli.controller.goal_guard import check_goal
 from cobotgear_cli.controller.modes import Mode, ModeSelector
 from cobotgear_cli.controller.output import ControlOutput
 from cobotgear_cli.controller.params import ControllerParams
 from cobotgear_cli.controller.position import position_error, position_velocity
 from cobotgear_cli.controller.repulsive import repulsive_force, repulsive_velocity
 from cobotgear_cli.controller.state import ControlState, JointLimits
+from cobotgear_cli.controller.surface import surface_gap
 from cobotgear_cli.controller.vec3 import (
     ZERO,
     Vec3,
@@ -72,6 +76,12 @@ class CobotGearController(SafeController):
             params.type_hysteresis_deg,
         )
         super().__init__(params, limits, name=name)
+
+    @property
+    def needs_point_jacobians(self) -> bool:  # type: ignore[override]
+        """The surface gaps (I26, I27) read the link capsules and the tool."""
+        p = self.params
+        return p.free_drive_distance == "surface" or p.goal_guard
 
     def reset(self) -> None:
         super().reset()
@@ -122,12 +132,17 @@ class CobotGearController(SafeController):
         if p.goal_first and dist_goal < d_ro:
             cos_angle = -1.0  # goal_first: a hand beyond the goal is not in the way (type 2)
 
-        mode = self.selector.select(d_ro, cos_angle)  # Fig. 2
+        gap = surface_gap(state, hand) if self.needs_point_jacobians else d_ro
+        d_free = gap if p.free_drive_distance == "surface" else None
+        mode = self.selector.select(d_ro, cos_angle, d_free)  # Fig. 2
         if mode is Mode.AVOID_TYPE1 and not self.obstacle_types:
             mode = Mode.AVOID_TYPE2
         if mode is Mode.FREE_DRIVE:
             self._senses = None
             return self._free_drive(d_ro, t)
+        if p.goal_guard and check_goal(state, hand, gap, p).hold:
+            self._senses = None
+            return self._hold(state, q_list, d_ro, cos_angle)
 
         weight = 0.0
         degenerate = False
@@ -192,6 +207,17 @@ class CobotGearController(SafeController):
         The horizontal reading (``rotation_plane``) uses its horizontal part, toward the
         base axis."""
         return (-tcp[0], -tcp[1], -tcp[2])
+
+    def _hold(
+        self, state: ControlState, q_list: list[float], d_ro: float, cos_angle: float
+    ) -> ControlOutput:
+        """Hold at the standoff of an occupied goal (I26): zero TCP velocity, the
+        orientation hold still acting, through the joint mapping."""
+        cmd = self.joint_command(state, ZERO, q_list)
+        self._last_v = ZERO
+        return ControlOutput(
+            cmd.dq_radps, Mode.GOAL_BLOCKED, ZERO, d_ro, cos_angle, 0.0, cmd.scale, cmd.damping
+        )
 
     def _free_drive(self, d_ro: float, t_s: float) -> ControlOutput:
         """Zero joint speeds; the robot switches to gravity-compensated torque control."""

@@ -3,13 +3,16 @@
 Read top to bottom, first match wins:
 
 1. no usable hand estimate            -> PROTECTIVE_STOP (safe stop, never motion)
-2. free drive latched, d_RO <= d_DCT  -> FREE_DRIVE  (hysteresis: leave only above d_DCT)
-3. d_RO <= d_ACT                      -> FREE_DRIVE  (latch)
+2. free drive latched, d_FD <= d_DCT  -> FREE_DRIVE  (hysteresis: leave only above d_DCT)
+3. d_FD <= d_ACT                      -> FREE_DRIVE  (latch)
 4. d_RO <= d_AT                       -> AVOID_TYPE1 if angle(v_R, n_RO) < theta_OBS
                                          else AVOID_TYPE2
 5. otherwise                          -> POSITION
 
-At the exact thresholds the more protective branch is taken (docs/interpretation.md).
+d_FD is the distance the free-drive thresholds are compared with: d_RO as printed, or the
+surface gap between the robot's bodies and the hand (``free_drive_distance``, I27); the
+avoidance zone d_AT always reads d_RO. At the exact thresholds the more protective branch
+is taken (docs/interpretation.md).
 An optional hysteresis band h on the type test (``type_hysteresis_deg``; 0 is the paper)
 keeps a type-1 obstacle type 1 until the angle exceeds theta_OBS + h, and a type-2 one
 type 2 until it falls below theta_OBS - h; on entering the zone the plain test applies.
@@ -30,6 +33,7 @@ class Mode(StrEnum):
     FREE_DRIVE = "free_drive"
     PROTECTIVE_STOP = "protective_stop"
     SSM_SLOW = "ssm_slow"
+    GOAL_BLOCKED = "goal_blocked"
 
 
 class ModeSelector:
@@ -73,24 +77,25 @@ class ModeSelector:
         self.free_drive_latched = False
         self.last_avoid = None
 
-    def select(self, d_ro_m: float | None, cos_angle: float) -> Mode:
+    def select(self, d_ro_m: float | None, cos_angle: float, d_free_m: float | None = None) -> Mode:
         """Pick the mode from d_RO (None: no usable hand estimate) and cos(angle(v_R, n_RO)).
 
         The obstacle is type 1 (imminent) when the angle is below theta_OBS, that is when
-        cos(angle) > cos(theta_OBS).
+        cos(angle) > cos(theta_OBS). ``d_free_m`` (m), when given, is compared with d_ACT
+        and d_DCT in place of d_RO (the surface gap of I27).
         """
-        mode = self._select(d_ro_m, cos_angle)
+        mode = self._select(d_ro_m, cos_angle, d_ro_m if d_free_m is None else d_free_m)
         self.last_avoid = mode if mode in (Mode.AVOID_TYPE1, Mode.AVOID_TYPE2) else None
         return mode
 
-    def _select(self, d_ro_m: float | None, cos_angle: float) -> Mode:
-        if d_ro_m is None:
+    def _select(self, d_ro_m: float | None, cos_angle: float, d_fd_m: float | None) -> Mode:
+        if d_ro_m is None or d_fd_m is None:
             return Mode.PROTECTIVE_STOP
         if self.free_drive_latched:
-            if d_ro_m <= self._d_dct:
+            if d_fd_m <= self._d_dct:
                 return Mode.FREE_DRIVE
             self.free_drive_latched = False
-        if d_ro_m <= self._d_act:
+        if d_fd_m <= self._d_act:
             self.free_drive_latched = True
             return Mode.FREE_DRIVE
         if d_ro_m <= self._d_at:

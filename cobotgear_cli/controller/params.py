@@ -22,6 +22,7 @@ AngleVelocity = Literal["measured", "commanded", "nominal"]
 CRule = Literal["per_tick", "latched"]
 RotationPlane = Literal["printed", "horizontal"]
 RobotPoint = Literal["tcp", "rigid_end"]
+FreeDriveDistance = Literal["centre", "surface"]
 
 
 class SsmParams(BaseModel):
@@ -116,6 +117,32 @@ class ControllerParams(BaseModel):
         description="an obstacle farther than the goal is never imminent (type 2), so no "
         "rotational force acts once the goal is the nearer of the two (paper: off)",
     )
+    free_drive_distance: FreeDriveDistance = Field(
+        "surface",
+        description="the distance d_ACT and d_DCT are compared with: d_RO, x_R to the hand "
+        "centre (printed: the TCP), or the gap from the nearest robot body surface (link "
+        "capsules and tool) to the hand surface (I27)",
+    )
+    goal_guard: bool = Field(
+        True,
+        description="an occupied goal is never touched: while a robot body at the goal pose "
+        "would come within goal_clearance_m of the hand, the robot holds once its gap to the "
+        "hand is at most goal_standoff_m (I26; paper: off)",
+    )
+    goal_clearance_m: float = Field(
+        0.02,
+        ge=0.0,
+        le=0.5,
+        description="the goal is occupied when a body at the goal pose would come this close "
+        "to the hand surface, m",
+    )
+    goal_standoff_m: float = Field(
+        0.12,
+        gt=0.0,
+        le=1.0,
+        description="the robot holds at an occupied goal once its surface gap to the hand is "
+        "at most this, m (above d_ACT, so the hold comes before free drive)",
+    )
     k_ori: float = Field(2.0, ge=0.0, le=50.0, description="orientation-hold gain, 1/s")
     omega_max_radps: float = Field(0.5, gt=0.0, le=10.0, description="tool angular speed cap")
     dls_lambda_max: float = Field(0.05, ge=0.0, le=1.0, description="max DLS damping")
@@ -182,6 +209,12 @@ class ControllerParams(BaseModel):
             raise ValueError("type_hysteresis_deg must be below theta_obs_deg and 180 - theta")
         if self.singular_cond_stop <= self.singular_cond_slow:
             raise ValueError("singular_cond_stop must be greater than singular_cond_slow")
+        if self.goal_guard and self.goal_standoff_m <= self.d_act:
+            raise ValueError(
+                f"goal_standoff_m ({self.goal_standoff_m} m) must be greater than d_act "
+                f"({self.d_act} m): free drive would start before the hold (or set "
+                "goal_guard = false)"
+            )
         if self.d_at <= self.d_act:
             raise ValueError(f"d_at ({self.d_at} m) must be greater than d_act ({self.d_act} m)")
         return self

@@ -149,7 +149,9 @@ class ControlState:
     ``human_points`` are the tracked human points in ``human.tracked_points`` order (the
     hand among them when tracked), as their own trackers report them; empty means the hand
     estimate is the only one (the calibration surrogate, tests). ``human_segments`` join
-    two of them by name. The paper's controllers read ``hand`` only."""
+    two of them by name. The paper's controllers read ``hand`` only, and
+    ``hand_radius_m``, the radius of the hand body around the hand estimate (m; 0 when
+    unknown: the surface distances then reach the hand centre)."""
 
     t_s: float
     robot: RobotState
@@ -159,6 +161,7 @@ class ControlState:
     goal_velocity_in_base: np.ndarray
     human_points: tuple[TrackedPoint, ...] = ()
     human_segments: tuple[TrackedSegment, ...] = ()
+    hand_radius_m: float = 0.0
 
     def tracked_point(self, name: str) -> TrackedPoint | None:
         """Tracked point ``name``, or None when it is not tracked."""

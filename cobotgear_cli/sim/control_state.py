@@ -34,9 +34,11 @@ def control_state(
     tool_radius_m: float = 0.0,
     human_points: tuple[TrackedPoint, ...] = (),
     human_segments: tuple[TrackedSegment, ...] = (),
+    hand_radius_m: float = 0.0,
 ) -> ControlState:
     """The state at time ``t_s`` (s); ``goal`` = (position m, rotation, velocity m/s).
-    ``model`` given: the point Jacobians at ``q`` are computed and handed in."""
+    ``model`` given: the point Jacobians at ``q`` are computed and handed in;
+    ``hand_radius_m`` is the hand body's radius (m)."""
     points = model.point_jacobians(q, tool_radius_m) if model is not None else None
     robot = RobotState.from_kinematics(q, dq, kin, points)
-    return ControlState(t_s, robot, hand, *goal, human_points, human_segments)
+    return ControlState(t_s, robot, hand, *goal, human_points, human_segments, hand_radius_m)

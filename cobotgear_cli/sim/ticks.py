@@ -55,6 +55,7 @@ class ControlTicks:
         rotation: np.ndarray,
     ):
         self.robot_cfg = cfg.robot
+        self.hand_radius_m = cfg.human.radius_m
         self.tracker, self.points = sensing
         self.rotation = rotation
         self.meas = np.full(3, np.nan)
@@ -89,7 +90,16 @@ class ControlTicks:
         pts = self.points.measure(t, est)
         radius = self.robot_cfg.tool_radius_m
         state = control_state(
-            t, q, dq, kin, est, goal3, model=self.model, tool_radius_m=radius, human_points=pts
+            t,
+            q,
+            dq,
+            kin,
+            est,
+            goal3,
+            model=self.model,
+            tool_radius_m=radius,
+            human_points=pts,
+            hand_radius_m=self.hand_radius_m,
         )
         out = self.controller.step(state)
         self.mode, self.v_cmd, self.weight = out.mode, out.v_cmd_in_base, out.blend_weight

@@ -15,7 +15,10 @@ from cobotgear_cli.study.runs import Plan
 
 def write_geometry(p: Plan, summary: pd.DataFrame) -> pd.DataFrame:
     """Check every case of the executed plan ``p`` and write the table into its folder."""
-    cases = {s.scenario.name: (s.config.task.start, s.config.task.goal) for s in p.runs}
+    cases = {
+        s.scenario.name: (s.config.task.start, s.config.task.goal, s.scenario.expect)
+        for s in p.runs
+    }
     table = geometry_checks(summary, cases)
     out: Path = p.out_dir
     atomic_write_csv(out / "geometry.csv", table)

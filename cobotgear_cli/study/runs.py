@@ -141,8 +141,8 @@ def plan(
 
 
 def _with_task_of(cfg: ExperimentConfig, sc: Placement) -> ExperimentConfig:
-    """``cfg`` with the placement's own start and goal (the geometry suite), if it has any."""
-    values = {k: list(v) for k, v in (("task.start", sc.start), ("task.goal", sc.goal)) if v}
+    """``cfg`` with the placement's own start, goal and hand keys (the geometry suite)."""
+    values = sc.overrides()
     if not values:
         return cfg
     where = f"human.placements '{sc.name}'"

@@ -1,0 +1,55 @@
+"""The gap between the robot's surface and the hand's (m): repairs I26 and I27.
+
+The robot is its link capsules and the tool (``state.robot.point_jacobians``: both ends of
+each capsule's axis in the base frame, m, and its radius, m), the hand a sphere of
+``state.hand_radius_m`` about the hand estimate x_O. The gap of one capsule is
+
+    g = |x_O - p*| - r_link - r_hand,
+
+with p* the point of the capsule's axis nearest to x_O; the robot's gap is the smallest
+over its capsules (negative: they overlap). Without capsules (the calibration surrogate,
+the bench) the robot is the rigid end as a line (wrist 3 joint to TCP, radius 0), or the
+TCP alone, so the gap is then d_RO minus the hand radius.
+
+``shift_in_base`` (m) translates every capsule first: with the tool orientation held, the
+rigid end (wrist 3 link and tool) translates exactly with the TCP, so ``goal - tcp`` puts
+it at the goal pose; the other links move less than that near the goal, so for them the
+shifted capsule is an approximation (docs/interpretation.md, I26).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cobotgear_cli.controller.state import ControlState
+from cobotgear_cli.controller.vec3 import ZERO, Vec3, closest_on_segment, norm, sub, v3
+
+
+def _segment_gap(a: Vec3, b: Vec3, x: Vec3, radius_m: float) -> float:
+    return norm(sub(x, closest_on_segment(a, b, x))) - radius_m
+
+
+def surface_gap(state: ControlState, hand: Vec3, shift_in_base: Vec3 = ZERO) -> float:
+    """The smallest gap (m) between a robot body, translated by ``shift_in_base`` (m), and
+    the hand sphere at ``hand`` (m, base frame); +inf for a non-finite robot state."""
+    robot = state.robot
+    dx = np.asarray(shift_in_base, dtype=float)
+    best = math.inf
+    if robot.point_jacobians:
+        for body in robot.point_jacobians:
+            a = v3(body.position_in_base + dx)
+            end = body.end_position_in_base
+            b = a if end is None else v3(end + dx)
+            g = _segment_gap(a, b, hand, body.radius_m)
+            if g < best:
+                best = g
+    else:
+        tcp = v3(robot.tcp_in_base + dx)
+        wrist = robot.wrist_in_base
+        start = tcp if wrist is None else v3(wrist + dx)
+        best = _segment_gap(start, tcp, hand, 0.0)
+    if best != best:  # NaN: a non-finite robot state
+        return math.inf
+    return best - state.hand_radius_m
