@@ -5,7 +5,8 @@ import pytest
 
 from cobotgear_cli.analysis.geometry import geometry_checks
 
-CASES = {"c": ((0.0, 0.55, 0.6), (0.0, 1.05, 0.6))}
+CASES = {"c": ((0.0, 0.55, 0.6), (0.0, 1.05, 0.6), "reach")}
+BLOCKED = {"c": ((0.0, 0.55, 0.6), (0.0, 1.05, 0.6), "blocked")}
 
 
 def _row(**over):
@@ -51,3 +52,21 @@ def test_each_criterion_fails_the_case(over, criterion):
 def test_contact_is_excused_only_below_the_issue_d_at():
     assert geometry_checks(_row(contact_steps=5, d_at_m=0.1), CASES)["no_contact"].iloc[0]
     assert not geometry_checks(_row(contact_steps=5, d_at_m=0.2), CASES)["no_contact"].iloc[0]
+
+
+def test_a_blocked_case_passes_held_without_contact_though_it_never_arrives():
+    row = _row(reached_goal=False, final_error_m=0.1, stalled=True, goal_blocked_s=8.3)
+    t = geometry_checks(row, BLOCKED)
+    assert t["passes"].iloc[0] and t["held"].iloc[0]
+    assert not geometry_checks(row, CASES)["passes"].iloc[0]  # as a reach case it fails
+
+
+@pytest.mark.parametrize(
+    "over",
+    [
+        {"goal_blocked_s": 0.0},  # never held: the guard switched off (I26's control)
+        {"goal_blocked_s": 8.3, "contact_steps": 1},  # held, but touched
+    ],
+)
+def test_the_blocked_check_fires(over):
+    assert not geometry_checks(_row(**over), BLOCKED)["passes"].iloc[0]
