@@ -118,6 +118,22 @@ READINGS: tuple[Reading, ...] = (
         {"controller.blend_taper_m": 0.0},
         "the command jumps where the robot enters and leaves the zone",
     ),
+    Reading(
+        "I26",
+        "occupied goal",
+        "held off at a 12 cm standoff",
+        "approached",
+        {"controller.goal_guard": False},
+        "a hand just beyond or beside the goal is touched as the robot arrives",
+    ),
+    Reading(
+        "I27",
+        "free-drive distance",
+        "robot surface to hand surface",
+        "x_R to the hand centre",
+        {"controller.free_drive_distance": "centre"},
+        "tool and hand touch at 57.5 mm, so d_ACT = 5 cm can never precede a side contact",
+    ),
 )
 
 ABLATION_COLUMNS = (

@@ -47,9 +47,9 @@ def test_free_drive_starts_on_the_surface_gap_before_the_tool_touches():
     printed distance never starts free drive there; the surface gap (< d_ACT) does."""
     hand = _beside_tool(0.02)
     surface = CobotGearController(ControllerParams(), LIMITS).step(body_state(hand))
-    centre = CobotGearController(
-        ControllerParams(free_drive_distance="centre"), LIMITS
-    ).step(body_state(hand))
+    centre = CobotGearController(ControllerParams(free_drive_distance="centre"), LIMITS).step(
+        body_state(hand)
+    )
     assert surface.mode is Mode.FREE_DRIVE
     assert centre.mode is not Mode.FREE_DRIVE  # negative control: the printed distance
     assert centre.d_ro_m > 0.05
