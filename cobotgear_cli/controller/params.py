@@ -130,11 +130,11 @@ class ControllerParams(BaseModel):
         "hand is at most goal_standoff_m (I26; paper: off)",
     )
     goal_clearance_m: float = Field(
-        0.02,
+        0.01,
         ge=0.0,
         le=0.5,
         description="the goal is occupied when a body at the goal pose would come this close "
-        "to the hand surface, m",
+        "to the hand surface, m (the goal tolerance: where the robot stops is known no better)",
     )
     goal_standoff_m: float = Field(
         0.12,
