@@ -64,3 +64,70 @@ def test_a_goal_inside_the_hand_is_refused(tmp_path):
     }
     with pytest.raises(ConfigError, match="goal pose"):
         plan_request(ExperimentRequest(name="geometries", values=values, out=tmp_path))
+
+
+AUDIT_GOAL = {
+    "human.placements": [
+        {
+            "name": "goal_beyond",
+            "position": [0.21, 0.7, 0.6],
+            "start": [-0.25, 0.7, 0.6],
+            "goal": [0.15, 0.7, 0.6],
+            "expect": "blocked",
+        }
+    ]
+}
+
+
+def _run_case(tmp_path: Path, case: dict, **controller):
+    values = dict(case)
+    values.update({f"controller.{k}": v for k, v in controller.items()})
+    done = run_experiment(
+        plan_request(ExperimentRequest(name="geometries", values=values, out=tmp_path))
+    )
+    assert done.geometry is not None
+    return done.geometry.iloc[0]
+
+
+def test_the_audits_occupied_goal_is_held_off_without_contact(tmp_path):
+    row = _run_case(tmp_path, AUDIT_GOAL)
+    assert row["passes"] and row["contact_steps"] == 0 and row["goal_blocked_s"] > 0.0
+    # held at the standoff: 12 cm from the hand's surface, so at least 5 cm from the goal
+    assert row["final_error_m"] > 0.05
+
+
+def test_without_the_guard_and_the_surface_gap_the_occupied_goal_is_touched(tmp_path):
+    """Negative control (I26 with I27 also printed: free drive on the surface gap would
+    stop the robot first): the printed law drives the tool into the hand."""
+    row = _run_case(tmp_path, AUDIT_GOAL, goal_guard=False, free_drive_distance="centre")
+    assert row["contact_steps"] > 0 and row["goal_blocked_s"] == 0.0
+    assert not row["passes"]  # the suite's blocked check fires
+
+
+def _side_approach(peak_duration_s: float) -> dict:
+    """The issue's side approach: a hand from (0.05, 1.1, 0.6) to (0, 0.8, 0.6) beside the
+    path at 1.0 s (0.4 s: peak 1.4 m/s, minimum jerk; 1.14 s: peak 0.5 m/s)."""
+    reach = {"start_s": 1.0, "target": [0.0, 0.8, 0.6], "duration_s": peak_duration_s}
+    return {
+        "human.placements": [
+            {
+                "name": "side_reach",
+                "position": [0.05, 1.1, 0.6],
+                "start": [-0.3, 0.75, 0.6],
+                "goal": [0.3, 0.75, 0.6],
+                "human": {
+                    "motion": "reaches",
+                    "rest": [0.05, 1.1, 0.6],
+                    "reaches": [reach | {"dwell_s": 3.0}],
+                },
+            }
+        ]
+    }
+
+
+def test_free_drive_on_the_surface_gap_comes_before_the_side_contact(tmp_path):
+    """I27 on the issue's own (1.4 m/s) reach; the printed distance touches (control)."""
+    surface = _run_case(tmp_path / "surface", _side_approach(0.4))
+    printed = _run_case(tmp_path / "centre", _side_approach(0.4), free_drive_distance="centre")
+    assert surface["contact_steps"] == 0 and surface["passes"]
+    assert printed["contact_steps"] > 0  # negative control: no free drive before contact
