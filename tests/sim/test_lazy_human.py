@@ -18,12 +18,15 @@ from cobotgear_cli.study.request import EvaluationRequest
 
 #: an intercept aimed at the TCP with robot-moving contacts
 EPISODE = 2
+#: free drive on the printed distance (I27): with the surface gap this intercept meets free
+#: drive before the tool and has no contact left to watch
+PRINTED_FREE_DRIVE = ("controller.free_drive_distance=centre",)
 
 
 @pytest.fixture(scope="module")
 def job():
-    jobs = [j for j in episode_jobs(EvaluationRequest("triangle", EPISODE + 1, ("cobotgear",)))]
-    return jobs[EPISODE]
+    req = EvaluationRequest("triangle", EPISODE + 1, ("cobotgear",), sets=PRINTED_FREE_DRIVE)
+    return list(episode_jobs(req))[EPISODE]
 
 
 def _row(job, monkeypatch, margin_m: float | None):
