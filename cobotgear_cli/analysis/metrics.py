@@ -82,6 +82,10 @@ class RunSummary:
     #: both while avoiding; NaN for a run that never avoids
     min_turn_radius_m: float = float("nan")
     max_avoid_accel_mps2: float = float("nan")
+    #: time in mode ``goal_blocked`` (s): holding at the standoff of an occupied goal (I26)
+    time_goal_blocked_s: float = 0.0
+    #: the same time under the name the geometry suite's ``blocked`` check reads (s)
+    goal_blocked_s: float = 0.0
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -134,6 +138,7 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
     pfl = summarize_contacts(outcome.contact_events)
     avoiding = tr["mode"].isin([Mode.AVOID_TYPE1.value, Mode.AVOID_TYPE2.value]).to_numpy()
     smooth = smoothness(tr["t"].to_numpy(), tcp, avoiding, period)
+    times = mode_times(modes, period)
     return RunSummary(
         run_id=spec.run_id,
         experiment=spec.experiment,
@@ -156,7 +161,8 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
         min_clearance_m=float(tr["clearance"].min()),
         contact_steps=outcome.contacts.steps,
         max_path_deviation_m=float(dev.max()),
-        **mode_times(modes, period),
+        **times,
+        goal_blocked_s=times[f"time_{Mode.GOAL_BLOCKED.value}_s"],
         mode_switches=switches,
         tracker=cfg.tracker.model,
         laps=_laps(outcome),
