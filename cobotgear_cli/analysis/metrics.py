@@ -75,6 +75,12 @@ class RunSummary:
     ssm_violation_s: float = 0.0
     #: time in mode ``ssm_slow`` (s): ``ssm``, ``ssm-iso13855`` and ``cobotgear-ssm`` slowing
     time_ssm_slow_s: float = 0.0
+    #: contact events labelled ``human_into_still_robot``; the PFL verdicts under the URDF
+    #: and Annex A masses and on the robot's own share (``pfl_exceeded``: either mass)
+    human_into_still_robot_contacts: int = 0
+    pfl_exceeded_urdf: bool = False
+    pfl_exceeded_annex_a: bool = False
+    pfl_exceeded_robot_share: bool = False
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -180,6 +186,10 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
         max_contact_energy_j=round(pfl.max_contact_energy_j, 9),
         pfl_exceeded=pfl.pfl_exceeded,
         ssm_violation_s=outcome.ssm_violation_s,
+        human_into_still_robot_contacts=pfl.human_into_still_robot_contacts,
+        pfl_exceeded_urdf=pfl.pfl_exceeded_urdf,
+        pfl_exceeded_annex_a=pfl.pfl_exceeded_annex_a,
+        pfl_exceeded_robot_share=pfl.pfl_exceeded_robot_share,
     )
 
 

@@ -1,4 +1,5 @@
-"""The evaluation's table (markdown) and figure, from evaluation.csv and comparison.csv."""
+"""The evaluation's tables (markdown) and figures, from evaluation.csv, its events.csv
+(the robot-moving contact rate by threshold) and comparison.csv."""
 
 from __future__ import annotations
 
@@ -7,10 +8,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from cobotgear_cli.analysis.comparison import MODES, by_kind, comparison
+from cobotgear_cli.analysis.comparison import (
+    MODES,
+    by_kind,
+    comparison,
+    threshold_column,
+)
 from cobotgear_cli.errors import InputFileError
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text
 from cobotgear_cli.report.common import plt, read_csv, save_figure
+from cobotgear_cli.safety.limits import MOVING_SPEED_MPS, MOVING_THRESHOLDS_MPS
 
 #: the evaluation.csv columns the redraw needs
 REDRAW_COLUMNS = (
@@ -55,6 +62,42 @@ def comparison_markdown(cmp: pd.DataFrame) -> str:
             f"{r['path_length_mean_m']:.2f} | {r['rms_jerk_mean_mps3']:.1f} | "
             f"{r['free_drive_entries_mean']:.2f} |"
         )
+    note = (
+        "\nPFL exceeded: the conservative verdict, the episodes with a contact over a limit "
+        "under either robot mass (URDF or ISO/TS 15066 Annex A); docs/safety.md.\n"
+    )
+    return "\n".join(lines) + "\n" + note + _verdicts_markdown(cmp) + _thresholds_markdown(cmp)
+
+
+def _verdicts_markdown(cmp: pd.DataFrame) -> str:
+    """The episode rates of each PFL verdict (when the table has them)."""
+    cols = ("pfl_exceeded_rate", "pfl_exceeded_urdf_rate", "pfl_exceeded_annex_a_rate")
+    cols += ("pfl_exceeded_robot_share_rate",)
+    if not set(cols) <= set(cmp.columns) or cmp[list(cols)].isna().all().all():
+        return ""
+    head = "| controller | either mass (headline) | URDF mass | Annex A mass | robot's share |"
+    lines = ["", "PFL-exceeded episode rate by verdict:", "", head, "|---|---|---|---|---|"]
+    for _, r in cmp.iterrows():
+        lines.append(f"| {r['controller']} | " + " | ".join(f"{r[c]:.2f}" for c in cols) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _thresholds_markdown(cmp: pd.DataFrame) -> str:
+    """The robot-moving contact rate at each threshold (when the table has them)."""
+    cols = [threshold_column(th) for th in MOVING_THRESHOLDS_MPS]
+    if not set(cols) <= set(cmp.columns):
+        return ""
+    head = " | ".join(f"{th:g} m/s" for th in MOVING_THRESHOLDS_MPS)
+    lines = [
+        "",
+        "Robot-moving contact rate by threshold (the robot point's speed toward the person "
+        f"at first touch; the label uses {MOVING_SPEED_MPS:g} m/s):",
+        "",
+        f"| controller | {head} |",
+        "|---|" + "---|" * len(cols),
+    ]
+    for _, r in cmp.iterrows():
+        lines.append(f"| {r['controller']} | " + " | ".join(f"{r[c]:.2f}" for c in cols) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -93,9 +136,34 @@ def write_kinds(out: Path, df: pd.DataFrame) -> pd.DataFrame:
     return kinds
 
 
+#: the events.csv columns the threshold table and figure need
+EVENT_REDRAW_COLUMNS = ("episode", "controller", "robot_speed_normal_mps")
+
+
+def read_events(path: Path) -> pd.DataFrame | None:
+    """An evaluation's events.csv (None when there is none; no rows is fine: no
+    contact); InputFileError names the file and what is wrong."""
+    if not path.is_file():
+        return None
+    try:
+        df = pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise InputFileError(f"{path}: not a readable CSV ({str(exc).splitlines()[0]})") from None
+    missing = [c for c in EVENT_REDRAW_COLUMNS if c not in df.columns]
+    if missing:
+        raise InputFileError(f"{path}: missing column(s) {', '.join(missing)}")
+    bad = pd.to_numeric(df["robot_speed_normal_mps"], errors="coerce").isna()
+    if bad.any():
+        raise InputFileError(
+            f"{path}: column robot_speed_normal_mps has a non-number in row {bad.idxmax() + 2}"
+        )
+    return df
+
+
 def redraw_evaluation(results_dir: Path) -> list[Path]:
-    """The figure and the per-kind tables of an evaluation directory from its
-    evaluation.csv alone (``cobotgear figures DIR``)."""
+    """The figures and the per-kind tables of an evaluation directory from its
+    evaluation.csv and (for the threshold curve, when there is one) events.csv
+    (``cobotgear figures DIR``)."""
     path = results_dir / "evaluation.csv"
     df = read_csv(path, REDRAW_COLUMNS)
     for col in (*REDRAW_COLUMNS, *NEWER_COLUMNS):
@@ -113,7 +181,8 @@ def redraw_evaluation(results_dir: Path) -> list[Path]:
         if not df[col].astype(str).str.lower().isin(("true", "false", "1", "0")).all():
             raise InputFileError(f"{path}: column {col} must be True or False")
     write_kinds(results_dir, df)
-    drawn = draw_evaluation(df, comparison(df), results_dir)
+    events = read_events(results_dir / "events.csv")
+    drawn = draw_evaluation(df, comparison(df, events), results_dir)
     return [*drawn, results_dir / "kinds.csv", results_dir / "kinds.md"]
 
 
@@ -154,4 +223,26 @@ def draw_evaluation(df: pd.DataFrame, cmp: pd.DataFrame, out: Path) -> list[Path
         "(drawn by cobotgear from evaluation.csv)",
         fontsize=10,
     )
-    return save_figure(fig, out / "figures", "evaluation")
+    drawn = save_figure(fig, out / "figures", "evaluation")
+    return drawn + draw_thresholds(cmp, out)
+
+
+def draw_thresholds(cmp: pd.DataFrame, out: Path) -> list[Path]:
+    """``figures/moving_threshold``: the robot-moving contact rate against the threshold,
+    one curve per controller (nothing when the comparison has no threshold columns)."""
+    cols = [threshold_column(th) for th in MOVING_THRESHOLDS_MPS]
+    if not set(cols) <= set(cmp.columns):
+        return []
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for _, r in cmp.iterrows():
+        ax.plot(MOVING_THRESHOLDS_MPS, [r[c] for c in cols], marker="o", label=r["controller"])
+    ax.axvline(MOVING_SPEED_MPS, color="grey", linestyle=":", label="label threshold")
+    ax.set_xscale("log")
+    ax.set_xticks(MOVING_THRESHOLDS_MPS, [f"{th:g}" for th in MOVING_THRESHOLDS_MPS])
+    ax.set_ylim(0, 1)
+    ax.set_xlabel("robot point's speed toward the person at first touch, threshold (m/s)")
+    ax.set_ylabel("episodes with a robot-moving contact")
+    ax.set_title("how the robot-moving contact rate depends on the threshold", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return save_figure(fig, out / "figures", "moving_threshold")

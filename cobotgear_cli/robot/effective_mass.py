@@ -94,3 +94,13 @@ class EffectiveMass:
             return PointDynamics(v, math.inf)
         inv = float(a @ np.linalg.solve(self.mass_matrix(q), a))
         return PointDynamics(v, 1.0 / inv if inv > 0.0 else math.inf)
+
+
+def annex_a_mass_kg(robot: UR10Model, payload_kg: float = 0.0) -> float:
+    """ISO/TS 15066 Annex A's simplified robot mass, m_R = M / 2 + m_L: half the total
+    mass of the robot's moving parts (every link a joint moves, from the URDF: 28.7 kg for
+    the UR10 of example-robot-data) plus the payload ``payload_kg`` (tooling and
+    workpiece; the simulated tool's 1 g is already one of the moving links)."""
+    model = robot.model
+    moving_kg = sum(float(model.inertias[j].mass) for j in range(1, model.njoints))
+    return moving_kg / 2.0 + payload_kg

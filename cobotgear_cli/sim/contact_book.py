@@ -1,6 +1,11 @@
 """The episode's contact bookkeeping: when to query contacts every physics step (the last
 clearance sample within the margin), the robot-human and robot-scene contact counts, and
-the contact events and SSM time of ``sim/contacts.py``."""
+the contact events and SSM time of ``sim/contacts.py``.
+
+``collisions`` and ``guiding_contacts`` count the contact events by their label
+(``safety/pfl.py``: from the motion at first touch, not from the mode), so that they are
+aggregates of the event table; ``contact_steps`` counts the physics steps with any
+robot-human contact."""
 
 from __future__ import annotations
 
@@ -17,8 +22,8 @@ class ContactBook:
     def __init__(self, monitor: ContactMonitor, margin_m: float):
         self.monitor, self.margin_m = monitor, margin_m
         self.check = True
-        self.steps = self.events = self.env_events = self.guiding_events = 0
-        self.in_contact = self.in_env = False
+        self.steps = self.env_events = 0
+        self.in_env = False
 
     def sample(
         self, world: World, t: float, tcp: np.ndarray, v_tcp: np.ndarray, clearance: float
@@ -32,15 +37,8 @@ class ContactBook:
 
     def after_step(self, t: float, step: int, free_drive: bool) -> None:
         """After physics step ``step`` (ending at ``t``), while contacts are checked."""
-        touching = self.monitor.step(t, step, free_drive)
-        if touching:
+        if self.monitor.step(t, step, free_drive):
             self.steps += 1
-            if not self.in_contact:
-                if free_drive:  # the hand guiding the robot in free drive
-                    self.guiding_events += 1
-                else:
-                    self.events += 1
-        self.in_contact = touching
 
     def scene_sample(self, touching: bool) -> None:
         """A trace sample: whether a robot link touches the scene."""
@@ -49,4 +47,7 @@ class ContactBook:
         self.in_env = touching
 
     def counts(self) -> ContactCounts:
-        return ContactCounts(self.steps, self.events, self.env_events, self.guiding_events)
+        """The counts; the events of the monitor are closed (``ContactMonitor.finish``)."""
+        events = self.monitor.finish()
+        collisions = sum(e.collision for e in events)
+        return ContactCounts(self.steps, collisions, self.env_events, len(events) - collisions)

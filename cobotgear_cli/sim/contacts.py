@@ -3,17 +3,19 @@
 ``ContactMonitor.step`` runs after every physics step in which contacts are checked: it
 asks PyBullet for the contact points between the robot and each human body
 (``HumanBodies.regions``: body id -> ISO/TS 15066 region), and keeps one open event per
-(robot link, human body) pair while they touch. At each contact step it takes the deepest
-point of the pair and evaluates, with the robot state of the step before (the state going
-into the impact: after a step the contact impulse has already stopped the link):
+(robot link, human body) pair while they touch (``sim/contact_record.py``). At each
+contact step it takes the deepest point of the pair and evaluates, with the robot state of
+the step before (the state going into the impact: after a step the contact impulse has
+already stopped the link):
 
 - the robot point's velocity from the joint speeds the motors were driving toward (the
-  robot's own motion: the simulated human is kinematic, infinitely massive, and a deep
-  penetration can throw the measured joint speeds to many m/s at the link, energy the
-  robot does not bring) and its effective mass along the normal (pinocchio,
-  ``robot/effective_mass.py``);
+  robot's own motion: a deep penetration can throw the measured joint speeds to many m/s
+  at the link, energy the robot does not bring) and its effective mass along the normal
+  (pinocchio, ``robot/effective_mass.py``);
 - the human point's velocity (the body's pose now and one step earlier, finite difference);
-- the closing speed along the normal and the transferred energy (``safety/pfl.py``).
+- the pair's normal force (PyBullet's, summed over the pair's points) and whether another
+  body (another robot link, the scene) pushes the human body back against the robot;
+- from these the label, the energies and the verdicts (``safety/pfl.py``).
 
 ``ssm_sample`` runs at every trace sample: the time during which a moving robot (TCP faster
 than 0.01 m/s, not in free drive) is closer to a human body than the protective distance
@@ -22,22 +24,18 @@ S_p computed with the human's real speed toward the TCP (``safety/separation.py`
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from cobotgear_cli.config import ExperimentConfig
-from cobotgear_cli.robot.effective_mass import EffectiveMass
+from cobotgear_cli.robot.effective_mass import EffectiveMass, annex_a_mass_kg
 from cobotgear_cli.robot.model import UR10Model
-from cobotgear_cli.safety.pfl import (
-    MOVING_SPEED_MPS,
-    ContactEvent,
-    contact_event,
-    region_limits,
-    transferred_energy_j,
-)
+from cobotgear_cli.safety.limits import CLAMP_COSINE, MOVING_SPEED_MPS
+from cobotgear_cli.safety.pfl import ContactEvent
 from cobotgear_cli.safety.separation import protective_distance_m
 from cobotgear_cli.sim.bullet import pb
+from cobotgear_cli.sim.contact_record import ContactRecord, ContactStep
 from cobotgear_cli.sim.proximity import CLEARANCE_CAP_M
 from cobotgear_cli.sim.world import World
 
@@ -52,20 +50,6 @@ class _Observation:
     q: np.ndarray
     dq: np.ndarray  # the motors' joint-speed target, rad/s
     poses: dict[int, tuple]  # body -> its getBasePositionAndOrientation answer
-
-
-@dataclass(slots=True)
-class _Open:
-    """A running event of one (robot link, human body) pair."""
-
-    start_s: float
-    last_s: float
-    robot_body: str
-    region: str
-    guiding: bool
-    robot_speed_mps: float
-    best: tuple[float, float, float] = field(default=(-1.0, 0.0, float("inf")))
-    # (energy J, closing speed m/s, robot effective mass kg) at the largest energy
 
 
 def _pose(raw: tuple) -> Pose:
@@ -113,13 +97,13 @@ class ContactMonitor:
         self.period_s = cfg.sim.steps_per_trace * self.dt  # between two ssm samples
         self.ssm = cfg.controller.ssm
         self.mass = EffectiveMass(model)
+        self.annex_a_kg = annex_a_mass_kg(model)
         self.origin = world.base_to_world(np.zeros(3))  # pinocchio world = PyBullet's - this
         self.events: list[ContactEvent] = []
         self.ssm_violation_s = 0.0
-        self._open: dict[tuple[int, int], _Open] = {}
+        self._open: dict[tuple[int, int], ContactRecord] = {}
         self._prev: _Observation | None = None
         self._ssm_prev: tuple[float, dict[int, np.ndarray]] | None = None
-        self._episode_guiding = False
         self._names = world.robot_link_names()
 
     # -- contact events ------------------------------------------------------------------
@@ -129,60 +113,79 @@ class ContactMonitor:
         w, c = self.world, self.world.client
         regions = w.human.regions
         pairs: dict[tuple[int, int], tuple] = {}
+        force: dict[tuple[int, int], float] = {}
         for body in regions:
             for pt in pb.getContactPoints(w.robot, body, physicsClientId=c):
                 key = (pt[3], body)
+                force[key] = force.get(key, 0.0) + float(pt[9])
                 if key not in pairs or pt[8] < pairs[key][8]:
                     pairs[key] = pt
         gap = self._prev is None or self._prev.step != step - 1
         if gap:  # checking restarted: what was open has ended
             self._close_all()
-        if pairs and not self._open:  # a contact episode begins (the loop's collision count)
-            self._episode_guiding = free_drive
         q, _ = w.joint_state()
         raw = {b: pb.getBasePositionAndOrientation(b, physicsClientId=c) for b in regions}
         now = _Observation(step, q, w.motor_velocity(), raw)  # poses made when a pair needs them
         pre = now if gap or self._prev is None else self._prev
+        pushes: dict[int, list[tuple[int, int, np.ndarray]]] = {}
         for key, pt in pairs.items():
-            self._update(key, pt, t_s, free_drive, pre, now, regions[key[1]])
+            rec = self._open.get(key)
+            if rec is None:
+                name = self._names.get(key[0], str(key[0]))
+                shown = "tool" if key[0] == self.world.tool_link else name
+                rec = ContactRecord(shown, regions[key[1]], free_drive, self.annex_a_kg, self.dt)
+                self._open[key] = rec
+            n = -np.array(pt[7])  # PyBullet's normal on B (human) points to A (robot)
+            clamped = not rec.clamped and self._clamped(key, n, regions, pushes)
+            rec.add(self._contact_step(key, pt, n, t_s, pre, now, force[key], clamped))
         for key in [k for k in self._open if k not in pairs]:
             self._close(key)
         self._prev = now
         return bool(pairs)
 
-    def _update(
+    def _contact_step(
         self,
         key: tuple[int, int],
         pt: tuple,
+        n: np.ndarray,
         t_s: float,
-        free_drive: bool,
         pre: _Observation,
         now: _Observation,
-        region: str,
-    ) -> None:
+        force_n: float,
+        clamped: bool,
+    ) -> ContactStep:
         link, body = key
-        p_robot = np.array(pt[5])
-        p_human = np.array(pt[6])
-        n = -np.array(pt[7])  # PyBullet's normal on B (human) points to A (robot)
         name = self._names.get(link, str(link))
+        p_robot = np.array(pt[5])
         dyn = self.mass.at_point(pre.q, pre.dq, name, p_robot - self.origin, n)
-        v_h = self._human_point_velocity(body, p_human, pre, now)
-        closing = float((dyn.velocity_mps - v_h) @ n)
-        ev = self._open.get(key)
-        if ev is None:
-            shown = "tool" if link == self.world.tool_link else name
-            speed = float(np.linalg.norm(dyn.velocity_mps))
-            # guiding: it began in free drive, or within a contact episode that did (so
-            # that every robot-moving contact lies in an episode counted as a collision)
-            guiding = free_drive or self._episode_guiding
-            ev = _Open(t_s, t_s, shown, region, guiding, speed)
-            self._open[key] = ev
-        ev.last_s = t_s
-        energy = transferred_energy_j(
-            region_limits(region).effective_mass_kg, dyn.effective_mass_kg, closing
+        v_h = self._human_point_velocity(body, np.array(pt[6]), pre, now)
+        return ContactStep(t_s, dyn.velocity_mps, v_h, n, dyn.effective_mass_kg, force_n, clamped)
+
+    def _clamped(
+        self,
+        key: tuple[int, int],
+        n: np.ndarray,
+        regions: dict[int, str],
+        pushes: dict[int, list[tuple[int, int, np.ndarray]]],
+    ) -> bool:
+        """Whether another body (another robot link, the scene; not a human body) pushes
+        the human body of ``key`` against the robot's push ``n``: the two pushes make more
+        than 120 degrees (``CLAMP_COSINE``)."""
+        link, body = key
+        if body not in pushes:
+            found = []
+            for pt in pb.getContactPoints(bodyA=body, physicsClientId=self.world.client):
+                if pt[1] == body:  # normal on B points from the other body to this one
+                    found.append((pt[2], pt[4], np.array(pt[7])))
+                else:
+                    found.append((pt[1], pt[3], -np.array(pt[7])))
+            pushes[body] = found
+        robot = self.world.robot
+        return any(
+            float(m @ n) < CLAMP_COSINE
+            for other, other_link, m in pushes[body]
+            if other not in regions and not (other == robot and other_link == link)
         )
-        if energy > ev.best[0]:
-            ev.best = (energy, closing, dyn.effective_mass_kg)
 
     def _human_point_velocity(
         self, body: int, p: np.ndarray, pre: _Observation, now: _Observation
@@ -194,27 +197,15 @@ class ContactMonitor:
         return surface_point_velocity(p, _pose(now.poses[body]), _pose(pre.poses[body]), self.dt)
 
     def _close(self, key: tuple[int, int]) -> None:
-        ev = self._open.pop(key)
-        _, closing, m_r = ev.best
-        self.events.append(
-            contact_event(
-                round(ev.start_s, 9),
-                round(ev.last_s, 9),
-                ev.robot_body,
-                ev.region,
-                ev.guiding,
-                ev.robot_speed_mps,
-                closing,
-                m_r,
-            )
-        )
+        self.events.append(self._open.pop(key).event())
 
     def _close_all(self) -> None:
         for key in list(self._open):
             self._close(key)
 
     def finish(self) -> tuple[ContactEvent, ...]:
-        """Close the running events; all events in the order they ended (then began)."""
+        """Close the running events; all events in the order they began (then robot body
+        and region)."""
         self._close_all()
         return tuple(sorted(self.events, key=lambda e: (e.start_s, e.robot_body, e.region)))
 

@@ -49,13 +49,14 @@ class SimOptions:
 
 @dataclass(frozen=True, slots=True)
 class ContactCounts:
-    """Robot-human contact physics steps and events (a run of touching steps is one event),
-    and robot-scene contact events (sampled every trace period)."""
+    """Robot-human contact physics steps, collisions and guiding contacts (contact events
+    by their label, ``safety/pfl.py``), and robot-scene contact events (sampled every trace
+    period)."""
 
     steps: int = 0
-    events: int = 0
+    events: int = 0  # events labelled robot_moving or human_into_still_robot
     env_events: int = 0
-    guiding_events: int = 0  # contacts in free drive: hand guiding, not collisions
+    guiding_events: int = 0  # events labelled guiding (slow, deliberate touches)
 
 
 @dataclass(frozen=True, slots=True)

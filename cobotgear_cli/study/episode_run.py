@@ -1,15 +1,21 @@
 """The jobs of an evaluation: one (episode, controller) simulation (its config, its
-identity and its evaluation row, the columns of ``evaluation.csv``) and the task's
-baseline time without the human; :class:`EpisodeJob` and :class:`BaselineJob` run them."""
+identity, its evaluation row, the columns of ``evaluation.csv``, and its contact events,
+the rows of ``events.csv``) and the task's baseline time without the human;
+:class:`EpisodeJob` and :class:`BaselineJob` run them."""
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 from typing import Any, Protocol
+
+import pandas as pd
 
 from cobotgear_cli.analysis.comparison import rms_jerk
 from cobotgear_cli.analysis.metrics import MODE_TIME_COLUMNS
 from cobotgear_cli.config import ExperimentConfig, load_config
+from cobotgear_cli.precision import csv_text
+from cobotgear_cli.safety.pfl import CONTACT_COLUMNS, ContactEvent
 from cobotgear_cli.study.episodes import Episode
 from cobotgear_cli.study.identity import config_hash
 from cobotgear_cli.study.road import RunSpec, simulate_baseline, simulate_run
@@ -27,6 +33,11 @@ EVAL_COLUMNS = [
     "max_contact_speed_mps",
     "max_contact_energy_j",
     "pfl_exceeded",
+    "pfl_exceeded_urdf",
+    "pfl_exceeded_annex_a",
+    "pfl_exceeded_robot_share",
+    "human_into_still_robot_contacts",
+    "guiding_contacts",
     "ssm_violation_s",
     "min_clearance_m",
     "task_time_s",
@@ -40,7 +51,32 @@ EVAL_COLUMNS = [
     "worst_case",
     "episode_kind",
     "config_hash",
+    "events_sha256",
 ]
+#: The columns of an evaluation's ``events.csv``: one row per contact event.
+EVENT_COLUMNS = ["episode", "controller", *CONTACT_COLUMNS]
+
+
+@dataclass(frozen=True, slots=True)
+class EpisodeResult:
+    """One (episode, controller) job's evaluation row and its rows of ``events.csv``
+    (CSV text without the header; its SHA-256 is the row's ``events_sha256``)."""
+
+    row: dict[str, object]
+    events_csv: str
+
+
+def events_text(episode: int, controller: str, events: tuple[ContactEvent, ...]) -> str:
+    """The ``events.csv`` lines (no header) of one episode's events, at the CSV precision."""
+    if not events:
+        return ""
+    rows = [{"episode": episode, "controller": controller, **e.as_row()} for e in events]
+    text = csv_text(pd.DataFrame(rows, columns=EVENT_COLUMNS))
+    return text.split("\n", 1)[1]
+
+
+def text_sha256(text: str) -> str:
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def episode_config(ep: Episode) -> ExperimentConfig:
@@ -56,6 +92,11 @@ def episode_hash(ep: Episode) -> str:
 
 def run_episode(ep: Episode) -> dict[str, object]:
     """Simulate one (episode, controller) pair and return its evaluation row."""
+    return run_episode_events(ep).row
+
+
+def run_episode_events(ep: Episode) -> EpisodeResult:
+    """Simulate one (episode, controller) pair: its evaluation row and its events."""
     cfg = episode_config(ep)
     sc = cfg.human.scenarios()[0]
     spec = RunSpec(f"ep{ep.episode}", ep.task, sc, cfg, ep.seed, config_hash(cfg, ep.seed, sc))
@@ -70,6 +111,11 @@ def run_episode(ep: Episode) -> dict[str, object]:
         "max_contact_speed_mps": s.max_contact_speed_mps,
         "max_contact_energy_j": s.max_contact_energy_j,
         "pfl_exceeded": s.pfl_exceeded,
+        "pfl_exceeded_urdf": s.pfl_exceeded_urdf,
+        "pfl_exceeded_annex_a": s.pfl_exceeded_annex_a,
+        "pfl_exceeded_robot_share": s.pfl_exceeded_robot_share,
+        "human_into_still_robot_contacts": s.human_into_still_robot_contacts,
+        "guiding_contacts": s.guiding_contacts,
         "ssm_violation_s": s.ssm_violation_s,
         "min_clearance_m": s.min_clearance_m,
         "task_time_s": s.task_time_s,
@@ -85,7 +131,9 @@ def run_episode(ep: Episode) -> dict[str, object]:
     row["worst_case"] = ep.worst_case
     row["episode_kind"] = ep.kind
     row["config_hash"] = spec.config_hash
-    return row
+    text = events_text(ep.episode, ep.controller, res.outcome.contact_events)
+    row["events_sha256"] = text_sha256(text)
+    return EpisodeResult(row, text)
 
 
 def baseline_time(
@@ -105,7 +153,7 @@ class CellRows(Protocol):
 
     base: float
 
-    def add(self, job: Episode, row: dict[str, object]) -> None: ...
+    def add(self, job: Episode, result: EpisodeResult) -> None: ...
 
 
 @dataclass(frozen=True, slots=True)
@@ -115,11 +163,11 @@ class EpisodeJob:
     cell: int
     episode: Episode
 
-    def run(self) -> dict[str, object]:
-        return run_episode(self.episode)
+    def run(self) -> EpisodeResult:
+        return run_episode_events(self.episode)
 
     def record(self, rows: CellRows, result: Any) -> int:
-        """Keep the row; one episode done."""
+        """Keep the row and its events; one episode done."""
         rows.add(self.episode, result)
         return 1
 
@@ -145,6 +193,6 @@ class BaselineJob:
 Job = EpisodeJob | BaselineJob
 
 
-def run_job(job: Job) -> dict[str, object] | float:
+def run_job(job: Job) -> EpisodeResult | float:
     """What a worker runs (a module-level function, so that it pickles)."""
     return job.run()

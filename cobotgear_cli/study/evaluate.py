@@ -4,8 +4,11 @@ evaluation).
 The episodes are drawn by ``study/episodes.py``. Every (episode, controller) job goes
 through the one road (``study/road.py``) and the one executor (processes or Dask); the
 rows are written in (episode, controller) order whatever the worker count or backend, so
-a seed gives one ``evaluation.csv``; an interrupted evaluation resumes without redoing
-finished rows.
+a seed gives one ``evaluation.csv`` and one ``events.csv`` (every contact event of every
+episode, ``study/episode_run.EVENT_COLUMNS``); an interrupted evaluation resumes without
+redoing finished rows. ``events.csv`` grows by appending each finished episode's lines
+(linear in the events), and is written once more in (episode, controller) order at the
+end.
 """
 
 from __future__ import annotations
@@ -25,8 +28,10 @@ from cobotgear_cli.errors import Interrupted
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_json
 from cobotgear_cli.study.episode_run import (
     EVAL_COLUMNS,
+    EVENT_COLUMNS,
     BaselineJob,
     EpisodeJob,
+    EpisodeResult,
     Job,
     episode_hash,
     run_job,
@@ -45,37 +50,61 @@ from cobotgear_cli.study.outdir import (
     stale_figures,
 )
 from cobotgear_cli.study.request import CellTarget, EvaluationRequest
-from cobotgear_cli.study.resume import EVAL_MANIFEST, finished_episode_rows, why_not_resumable
+from cobotgear_cli.study.resume import (
+    EVAL_MANIFEST,
+    finished_episode_events,
+    finished_episode_rows,
+    why_not_resumable,
+)
 
 #: the file in DIR saying how the last ``evaluate`` into DIR ran (command, wall time, cores)
 RUN_RECORD = "run.json"
 #: The tables an evaluation writes anew at its end (held aside until it has finished).
 TABLES = ("comparison.csv", "comparison.md", "kinds.csv", "kinds.md", "evaluation.json")
+#: Every contact event of the evaluation's episodes, one row each.
+EVENTS = "events.csv"
 #: The files it reads to resume and then rewrites row by row (copied aside until then).
-GROWN = ("evaluation.csv", EVAL_MANIFEST)
+GROWN = ("evaluation.csv", EVAL_MANIFEST, EVENTS)
+EVENTS_HEADER = ",".join(EVENT_COLUMNS)
 
 
 class _CellRows:
     """The rows of one evaluation as they arrive, kept in (episode, controller) order and
-    rewritten to its evaluation.csv after each one."""
+    rewritten to its evaluation.csv after each one; their events appended to events.csv
+    (first the episode's events, then its row: a row is only kept with its events)."""
 
     def __init__(self, out: Path, jobs: list[Episode], resume: bool) -> None:
         self.path = out / "evaluation.csv"
+        self.events_path = out / EVENTS
         wanted = {(j.episode, j.controller): episode_hash(j) for j in jobs} if resume else {}
-        self.done = finished_episode_rows(self.path, wanted) if resume else {}
+        rows = finished_episode_rows(self.path, wanted) if resume else {}
+        path, header = self.events_path, EVENTS_HEADER
+        self.chunks = finished_episode_events(path, rows, header) if resume else {}
+        self.done = {k: r for k, r in rows.items() if k in self.chunks}
         self.kept = len(self.done)
         self.why = why_not_resumable(self.path) if resume and not self.kept else None
         self.order = {(j.episode, j.controller): k for k, j in enumerate(jobs)}
         self.todo = [j for j in jobs if (j.episode, j.controller) not in self.done]
         self.base = float("nan")
+        atomic_write_text(self.events_path, self.events_text())  # the kept ones, in order
 
-    def add(self, job: Episode, row: dict) -> None:
-        self.done[(job.episode, job.controller)] = row
+    def add(self, job: Episode, result: EpisodeResult) -> None:
+        key = (job.episode, job.controller)
+        with self.events_path.open("a", encoding="utf-8") as fh:
+            fh.write(result.events_csv)
+        self.chunks[key] = result.events_csv
+        self.done[key] = result.row
         write_rows(self.path, self.frame())
 
+    def keys(self) -> list:
+        return sorted((k for k in self.done if k in self.order), key=self.order.__getitem__)
+
     def frame(self) -> pd.DataFrame:
-        keys = sorted((k for k in self.done if k in self.order), key=self.order.__getitem__)
-        return pd.DataFrame([self.done[k] for k in keys], columns=EVAL_COLUMNS)
+        return pd.DataFrame([self.done[k] for k in self.keys()], columns=EVAL_COLUMNS)
+
+    def events_text(self) -> str:
+        """``events.csv``: the header, then every finished episode's events in order."""
+        return EVENTS_HEADER + "\n" + "".join(self.chunks[k] for k in self.keys())
 
 
 def evaluate(
@@ -178,6 +207,7 @@ def _finish(
 ) -> pd.DataFrame:
     """One cell's tables (and, outside a grid, its run record); its evaluation table."""
     df = run.frame()
+    atomic_write_text(out / EVENTS, run.events_text())
     df["overhead_s"] = df["task_time_s"].astype(float) - run.base
     meta: dict[str, Any] = {"distribution": req.distribution, "tracked_points": list(req.tracked)}
     meta |= {"cell": dict(cell)} if cell else {}
@@ -203,10 +233,15 @@ def write_rows(path: Path, df: pd.DataFrame) -> None:
 def _write_tables(
     req: EvaluationRequest, out: Path, df: pd.DataFrame, base: float, meta: dict[str, Any]
 ) -> None:
-    from cobotgear_cli.report.evaluation import comparison_markdown, draw_evaluation, write_kinds
+    from cobotgear_cli.report.evaluation import (
+        comparison_markdown,
+        draw_evaluation,
+        read_events,
+        write_kinds,
+    )
 
     write_rows(out / "evaluation.csv", df)
-    cmp = comparison(df)
+    cmp = comparison(df, read_events(out / EVENTS))
     atomic_write_csv(out / "comparison.csv", cmp)
     atomic_write_text(out / "comparison.md", comparison_markdown(cmp))
     write_kinds(out, df)

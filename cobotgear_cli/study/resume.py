@@ -9,12 +9,14 @@ A result is kept only when it is provably what the command would compute now:
   summary row is taken from its own ``meta.json``, never from ``summary.csv``, so an
   edited summary row is not kept.
 - ``evaluate``: the rows of ``evaluation.csv`` are kept when the file verifies against
-  ``evaluation.manifest.json`` and the row's ``config_hash`` equals the one of the
-  planned (episode, controller) job; every other row is simulated again.
+  ``evaluation.manifest.json``, the row's ``config_hash`` equals the one of the
+  planned (episode, controller) job and the episode's lines of ``events.csv`` hash to the
+  row's ``events_sha256``; every other row is simulated again.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections.abc import Hashable, Mapping
 from dataclasses import fields
@@ -84,7 +86,7 @@ def finished_episode_rows(
     if why_not_resumable(path) is not None:
         return {}
     try:
-        df = pd.read_csv(path, dtype={"config_hash": str})
+        df = pd.read_csv(path, dtype={"config_hash": str, "events_sha256": str})
     except (OSError, ValueError, pd.errors.ParserError, pd.errors.EmptyDataError):
         return {}
     out: dict[Hashable, dict] = {}
@@ -95,4 +97,33 @@ def finished_episode_rows(
             continue
         if key in wanted and row.get("config_hash") == wanted[key]:
             out[key] = row
+    return out
+
+
+def finished_episode_events(
+    path: Path, rows: Mapping[Hashable, dict], header: str
+) -> dict[Hashable, str]:
+    """The ``events.csv`` lines (text, no header) of each kept evaluation row in ``rows``
+    ((episode, controller) -> row) whose lines in the file at ``path`` hash to the row's
+    ``events_sha256``; a row without such lines must be simulated again. The lines of an
+    episode are found by their first two fields; a last line without its newline (a write
+    cut short) belongs to no episode."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        text = ""
+    lines = text.splitlines(keepends=True)
+    if not lines or lines[0] != header + "\n":
+        lines = ["\n"]
+    found: dict[tuple[str, str], list[str]] = {}
+    for line in lines[1:]:
+        if line.endswith("\n"):
+            episode, controller = ([*line.split(",", 2), "", ""])[:2]
+            found.setdefault((episode, controller), []).append(line)
+    out: dict[Hashable, str] = {}
+    for key, row in rows.items():
+        episode, controller = key  # type: ignore[misc]
+        chunk = "".join(found.get((str(episode), str(controller)), []))
+        if hashlib.sha256(chunk.encode("utf-8")).hexdigest() == row.get("events_sha256"):
+            out[key] = chunk
     return out
