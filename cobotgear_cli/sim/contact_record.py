@@ -52,7 +52,7 @@ class ContactRecord:
 
     def add(self, s: ContactStep) -> None:
         v_rn = float(s.v_robot_mps @ s.normal)
-        v_hn = -float(s.v_human_mps @ s.normal)  # the person's speed toward the robot
+        v_hn = 0.0 - float(s.v_human_mps @ s.normal)  # the person's speed toward the robot
         closing = v_rn + v_hn
         if self.first is None:
             self.start_s = s.t_s

@@ -1,10 +1,10 @@
-"""Every robot-moving contact lies in a contact episode counted in ``collisions``.
+"""Every robot-moving contact is counted in ``collisions``.
 
 The case: crossing episode 15 of seed 0 (20 episodes), faced by cobotgear-velocity. The
-hand pushes the robot in free drive (a guiding contact); as free drive ends, another link
-starts touching while the first contact lasts. That was reported as a robot-moving
-contact in an episode with ``collisions = 0`` until a contact episode that began in free
-drive made all its pairs guiding."""
+hand pushes the robot in free drive; as free drive ends, another link starts touching
+while the first contact lasts. That was once reported as a robot-moving contact in an
+episode with ``collisions = 0``. The labels now come from the motion at first touch, and
+``collisions`` counts the events not labelled ``guiding``, whatever the mode."""
 
 from cobotgear_cli.study.episode_run import run_episode
 from cobotgear_cli.study.episodes import episode_jobs

@@ -1,10 +1,12 @@
-"""Contact events from the simulation: robot-moving collisions, hand guiding, SSM time."""
+"""Contact events from the simulation: labels from the motion, the event record, SSM time."""
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from cobotgear_cli.config import load_config
+from cobotgear_cli.safety.limits import GUIDING_SPEED_MPS, MOVING_SPEED_MPS
+from cobotgear_cli.safety.pfl import CONTACT_COLUMNS
 from cobotgear_cli.sim.human import Segment, SegmentMotion
 from cobotgear_cli.sim.loop import simulate
 from cobotgear_cli.sim.outcome import RunSpec, SimOptions
@@ -33,14 +35,29 @@ def test_no_avoidance_drives_the_moving_robot_into_the_hand(none_in_path):
     events = res.outcome.contact_events
     assert len(events) == res.outcome.contacts.events == 1  # one pair, one event
     e = events[0]
-    assert (e.robot_body, e.region, e.guiding, e.moving) == ("tool", "hand", False, True)
-    assert 0.1 < e.closing_speed_mps <= e.robot_speed_mps + 1e-9 <= 0.2 + 0.01
-    mu = 1.0 / (1.0 / e.human_mass_kg + 1.0 / e.robot_mass_kg)
-    assert e.energy_j == pytest.approx(0.5 * mu * e.closing_speed_mps**2)
-    assert 0.0 < e.energy_j < e.energy_limit_j  # 0.2 m/s is a gentle tap for a hand
+    assert (e.robot_body, e.region, e.free_drive, e.label) == (
+        "tool",
+        "hand",
+        False,
+        "robot_moving",
+    )
+    assert e.human_speed_normal_mps == 0.0  # the hand stands: closing is the robot's speed
+    assert 0.1 < e.closing_speed_mps == e.robot_speed_normal_mps <= e.robot_speed_mps + 1e-9
+    assert e.robot_speed_mps <= 0.2 + 0.01
+    # the URDF energy is the largest over the steps (with that step's mass and speed)
+    mu = 1.0 / (1.0 / e.human_mass_kg + 1.0 / e.robot_mass_urdf_kg)
+    assert 0.5 * mu * e.closing_speed_mps**2 * 0.9 < e.energy_urdf_j
+    assert e.energy_urdf_j <= 0.5 * mu * e.max_closing_speed_mps**2 * (1 + 1e-9)
+    mu_a = 1.0 / (1.0 / e.human_mass_kg + 1.0 / e.robot_mass_annex_a_kg)
+    assert e.energy_annex_a_j == pytest.approx(0.5 * mu_a * e.max_closing_speed_mps**2)
+    assert e.robot_mass_annex_a_kg == pytest.approx(28.7 / 2, abs=0.01)  # URDF: 28.7 kg moves
+    assert 0.0 < e.energy_urdf_j < e.energy_annex_a_j < e.energy_limit_j  # a gentle tap ...
+    # ... but the robot keeps pressing the hand (which does not yield): quasi-static
+    assert e.duration_s > 0.5 and e.quasi_static and e.peak_force_n > 140.0
+    assert e.force_exceeded and e.pfl_exceeded_robot_share and not e.head_violation
     s = res.summary
-    assert s.robot_moving_contacts == 1 and not s.pfl_exceeded
-    assert s.max_contact_energy_j == pytest.approx(e.energy_j, rel=1e-6)
+    assert s.robot_moving_contacts == 1 and s.pfl_exceeded and s.pfl_exceeded_robot_share
+    assert s.max_contact_energy_j == pytest.approx(e.energy_annex_a_j, rel=1e-6)
     assert s.ssm_violation_s > 0.0  # it drove on, well inside S_p, until it hit the hand
 
 
@@ -52,26 +69,30 @@ def test_the_paper_controller_and_the_absent_human_give_no_contact(tmp_path, non
     assert alone.contact_events == () and alone.ssm_violation_s == 0.0
 
 
-def test_contact_in_free_drive_is_guiding_not_a_collision():
+def test_a_fast_hand_in_free_drive_is_a_collision_not_guiding():
     """The hand comes up fast under the tool; the paper's controller enters free drive
-    (d_RO < d_act) before the touch, so the contact is hand guiding."""
+    (d_RO < d_act) before the touch. The mode stays a column, but the label comes from
+    the motion: the hand closes faster than the guiding speed, into a robot that does not
+    move toward it, so the contact is a collision of the person with a still robot."""
     cfg = load_config("point-to-point", values={"task.timeout_s": 2.0})
     start = np.array(cfg.task.start)
     p0, p1 = start + np.array([0.0, 0.0, -0.12]), start + np.array([0.0, 0.0, -0.02])
     hand = SegmentMotion(tuple(p0), [Segment(0.0, 0.3, p0, p1)], cfg.human.elbow_offset)
     spec = RunSpec("guide", "point-to-point", cfg.human.scenarios()[0], cfg, 0)
     out = simulate(spec, SimOptions(hand=hand))
-    assert out.contacts.guiding_events == 1 and out.contacts.events == 0
+    assert out.contacts.guiding_events == 0 and out.contacts.events == 1
     (e,) = out.contact_events
-    assert e.guiding and not e.moving and not e.collision and not e.pfl_exceeded
-    assert e.closing_speed_mps > 0.1  # the hand closes in: energy, but no collision
+    assert e.free_drive and e.label == "human_into_still_robot" and e.collision
+    assert e.robot_speed_normal_mps <= MOVING_SPEED_MPS < GUIDING_SPEED_MPS < e.closing_speed_mps
+    assert e.energy_robot_j < e.energy_annex_a_j  # the person brought the energy
 
 
 def test_contacts_csv_has_one_row_per_event(tmp_path, none_in_path):
     spec, res = none_in_path
     write_run(tmp_path, spec, res, "d_at")
     df = pd.read_csv(tmp_path / "runs" / spec.run_id / "contacts.csv")
-    assert len(df) == 1 and df.loc[0, "region"] == "hand" and bool(df.loc[0, "moving"])
+    assert list(df.columns) == CONTACT_COLUMNS
+    assert len(df) == 1 and df.loc[0, "region"] == "hand" and df.loc[0, "label"] == "robot_moving"
 
 
 def test_every_human_body_has_a_region_with_limits(none_in_path):
@@ -79,7 +100,7 @@ def test_every_human_body_has_a_region_with_limits(none_in_path):
     and every region it names has ISO/TS 15066 limits (a body added without one fails
     here, not mid-run)."""
     from cobotgear_cli.robot.model import ELBOW_UP_SEED_RAD
-    from cobotgear_cli.safety.pfl import REGION_LIMITS
+    from cobotgear_cli.safety.limits import REGION_LIMITS
     from cobotgear_cli.sim.setup import world_for
 
     spec, _ = none_in_path

@@ -6,6 +6,7 @@ import pandas as pd
 import pytest
 
 from cobotgear_cli.analysis.comparison import wilson
+from cobotgear_cli.analysis.event_table import disagreements
 from cobotgear_cli.cli.flags import evaluation_command
 from cobotgear_cli.errors import Interrupted
 from cobotgear_cli.study.episodes import episode_seed, episode_values
@@ -49,6 +50,20 @@ def test_same_seed_same_csv_across_workers_and_resume(tmp_path):
     assert len(pd.read_csv(part)) == 2
     df = evaluate("triangle", 2, CTRLS, part.parent, seed=1, workers=1, resume=True)
     assert df.attrs["kept"] == 2 and part.read_bytes() == a
+    # events.csv: the same bytes across workers and after the resume
+    ev = (tmp_path / "one" / "events.csv").read_bytes()
+    assert ev == (tmp_path / "two" / "events.csv").read_bytes()
+    assert ev == (part.parent / "events.csv").read_bytes()
+    events = pd.read_csv(part.parent / "events.csv")
+    assert len(events) > 0 and disagreements(pd.read_csv(part), events) == []
+    # an episode whose lines of events.csv were edited is simulated again; the rest kept
+    lines = ev.decode().splitlines(keepends=True)
+    fields = lines[1].split(",")
+    fields[5] = "edited"  # robot_body: no aggregate sees it, the row's digest does
+    lines[1] = ",".join(fields)
+    (part.parent / "events.csv").write_text("".join(lines))
+    df = evaluate("triangle", 2, CTRLS, part.parent, seed=1, workers=1, resume=True)
+    assert df.attrs["kept"] == 3 and (part.parent / "events.csv").read_bytes() == ev
 
 
 def _stop_after(n):
