@@ -4,8 +4,9 @@ lists), for every controller.
 
 Writes under OUT:
 
-- ``cells/<cell id>/``: each cell's evaluation (evaluation.csv, comparison.csv/.md,
-  evaluation.json with the cell's values), as ``cobotgear evaluate`` writes it;
+- ``cells/<cell id>/``: each cell's evaluation (evaluation.csv, events.csv,
+  comparison.csv/.md, evaluation.json with the cell's values), as ``cobotgear evaluate``
+  writes it;
 - ``grid.csv``: one row per cell and controller, the grid keys' values in columns named by
   the key (``controller.d_at``), then every comparison column, ``eligible`` and
   ``pareto_front`` (analysis/pareto.py);
@@ -46,9 +47,11 @@ def run_grid(req: EvaluationRequest, progress: Callable[[int], None] | None = No
         raise Interrupted(
             f"interrupted: the finished cells and rows are in {out}/cells", exc.finished, exc.total
         ) from None
+    from cobotgear_cli.report.evaluation import read_events
+
     rows = []
-    for cell, df in zip(cells, frames, strict=True):
-        cmp = comparison(df)
+    for (cell_out, _), cell, df in zip(req.cells(), cells, frames, strict=True):
+        cmp = comparison(df, read_events(cell_out / "events.csv"))
         cmp.insert(0, "cell", cell.cell_id)
         for k, (key, value) in enumerate(cell.values):
             cmp.insert(1 + k, key, str(value) if isinstance(value, list) else value)

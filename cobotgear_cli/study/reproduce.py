@@ -31,7 +31,7 @@ from cobotgear_cli.config import experiment_path, load_config
 from cobotgear_cli.controller.registry import CONTROLLER_NAMES
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text
 from cobotgear_cli.report.ablation import ablation_markdown
-from cobotgear_cli.report.evaluation import comparison_markdown
+from cobotgear_cli.report.evaluation import comparison_markdown, read_events
 from cobotgear_cli.report.figures import draw_all
 from cobotgear_cli.report.geometry import geometry_markdown
 from cobotgear_cli.report.pareto import grid_markdown
@@ -156,7 +156,8 @@ def run_reproduce(
             progress("evaluation", 0, 1)
         ask = dict(task="triangle", episodes=EVAL_EPISODES, controllers=CONTROLLER_NAMES)
         df_eval = evaluate(EvaluationRequest(**ask, out=out / "evaluation", workers=workers))
-        eval_md = comparison_markdown(comparison(df_eval))
+        events = read_events(out / "evaluation" / "events.csv")
+        eval_md = comparison_markdown(comparison(df_eval, events))
         grid_md = grid_markdown(_grid(out / "grid", workers, progress), GRID.keys)
     for d in ("sweep-theta_obs", "sweep-d_at", *tasks):
         draw_all(out / d)
