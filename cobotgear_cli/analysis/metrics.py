@@ -86,6 +86,12 @@ class RunSummary:
     time_goal_blocked_s: float = 0.0
     #: the same time under the name the geometry suite's ``blocked`` check reads (s)
     goal_blocked_s: float = 0.0
+    #: contact events labelled ``human_into_still_robot``; the PFL verdicts under the URDF
+    #: and Annex A masses and on the robot's own share (``pfl_exceeded``: either mass)
+    human_into_still_robot_contacts: int = 0
+    pfl_exceeded_urdf: bool = False
+    pfl_exceeded_annex_a: bool = False
+    pfl_exceeded_robot_share: bool = False
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -194,6 +200,10 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
         ssm_violation_s=outcome.ssm_violation_s,
         min_turn_radius_m=round(smooth.min_radius_m, 9),
         max_avoid_accel_mps2=round(smooth.max_accel_mps2, 9),
+        human_into_still_robot_contacts=pfl.human_into_still_robot_contacts,
+        pfl_exceeded_urdf=pfl.pfl_exceeded_urdf,
+        pfl_exceeded_annex_a=pfl.pfl_exceeded_annex_a,
+        pfl_exceeded_robot_share=pfl.pfl_exceeded_robot_share,
     )
 
 
