@@ -75,6 +75,10 @@ class RunSummary:
     ssm_violation_s: float = 0.0
     #: time in mode ``ssm_slow`` (s): ``ssm``, ``ssm-iso13855`` and ``cobotgear-ssm`` slowing
     time_ssm_slow_s: float = 0.0
+    #: the robot's own protective stops on UR's general safety limits (sim/safety_stop.py;
+    #: not the controller's ``protective_stop`` mode, counted in ``protective_stops``)
+    safety_stops: int = 0
+    time_safety_stop_s: float = 0.0
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -180,6 +184,8 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
         max_contact_energy_j=round(pfl.max_contact_energy_j, 9),
         pfl_exceeded=pfl.pfl_exceeded,
         ssm_violation_s=outcome.ssm_violation_s,
+        safety_stops=outcome.safety_stops,
+        time_safety_stop_s=outcome.safety_stop_s,
     )
 
 

@@ -59,6 +59,19 @@ class HumanConfig(_Model):
         0.08, ge=0.0, le=1.0, description="the push acts while hand centre to TCP < this, m"
     )
     push_max_n: float = Field(40.0, ge=0.0, le=1000.0, description="push force cap, N")
+    yielding: bool = Field(
+        True,
+        description="the bodies have their ISO/TS 15066 region masses and are held to the "
+        "motion's poses with at most hold_force_n (sim/human_bodies.py); false: kinematic, "
+        "infinitely heavy bodies (the reading before I30)",
+    )
+    hold_force_n: float = Field(
+        320.0,
+        gt=0.0,
+        le=1e5,
+        description="the most force (N, per axis) that holds a body to its pose: twice the "
+        "largest quasi-static limit (forearm, 160 N)",
+    )
 
     @field_validator("motion")
     @classmethod

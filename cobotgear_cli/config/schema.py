@@ -13,6 +13,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 
 from cobotgear_cli.config.faults import FaultsConfig
 from cobotgear_cli.config.human import HumanConfig
+from cobotgear_cli.config.safety_stop import SafetyStopConfig
 from cobotgear_cli.config.tracker import TrackerConfig
 from cobotgear_cli.config.vectors import Vec3, finite_vec
 from cobotgear_cli.controller.params import ControllerParams
@@ -95,6 +96,7 @@ class RobotConfig(_Model):
         description="speedj acceleration of the leading joint, rad/s^2 (URScript movej "
         "default a = 1.4)",
     )
+    safety_stop: SafetyStopConfig = SafetyStopConfig()
 
     _v = field_validator("tool_offset")(finite_vec)
 

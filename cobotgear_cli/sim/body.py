@@ -1,7 +1,8 @@
 """The whole-arm human's bodies beyond the hand sphere and the forearm capsule (those two
 are made and moved by ``sim/human_bodies.py``): an upper-arm capsule from the
 shoulder to the elbow, a head sphere, and a torso capsule from chest to pelvis, all static
-collision bodies placed from a ``HumanPose`` every physics step. Sizes: ``[human.whole_arm]``
+collision bodies (static, or yielding: ``sim/human_bodies.py``) placed from a
+``HumanPose`` every physics step. Sizes: ``[human.whole_arm]``
 (sources in docs/trackers.md).
 
 ``human.body = "hand_forearm"`` (the default, the paper's setup) adds none of them, so the
@@ -63,7 +64,7 @@ class ExtraBodies:
             "torso": (wa.torso_radius_m, float(np.linalg.norm(pose.chest - pose.pelvis))),
         }
         self.bodies = {
-            region: pb.createMultiBody(0.0, _shape(c, region, r, n), physicsClientId=c)
+            region: world.human.make(_shape(c, region, r, n), region)
             for region, (r, n) in sizes.items()
         }
         self._at: bytes | None = None
@@ -77,23 +78,18 @@ class ExtraBodies:
         if key == self._at:
             return
         self._at = key
-        c = self.world.client
+        human = self.world.human
         for region, (a, b) in (
             ("upper_arm", (pose.shoulder, pose.elbow)),
             ("torso", (pose.chest, pose.pelvis)),
         ):
             centre, quat = capsule_pose(self.world, a, b)
-            pb.resetBasePositionAndOrientation(self.bodies[region], centre, quat, physicsClientId=c)
-        pb.resetBasePositionAndOrientation(
-            self.bodies["head"],
-            self.world.base_to_world(pose.head).tolist(),
-            [0, 0, 0, 1],
-            physicsClientId=c,
-        )
+            human.put(self.bodies[region], centre, quat)
+        human.put(self.bodies["head"], self.world.base_to_world(pose.head).tolist(), [0, 0, 0, 1])
 
     def remove(self) -> None:
         for body in self.bodies.values():
-            pb.removeBody(body, physicsClientId=self.world.client)
+            self.world.human.remove(body)
         self.bodies = {}
         self.world.human.set_extra({})
 

@@ -1,6 +1,19 @@
 """The human's collision bodies in one world: the hand sphere and the forearm capsule,
 made and moved here, and the whole-arm bodies (``sim/body.py``) registered here, so that
-contacts and clearance (``sim/proximity.py``, ``sim/contacts.py``) see them all."""
+contacts and clearance (``sim/proximity.py``, ``sim/contacts.py``) see them all.
+
+Yielding bodies (``human.yielding``, the default; docs/safety.md, "A human the robot
+cannot fling"): every body is dynamic with its region's ISO/TS 15066 effective mass and is
+held to the motion's pose by a fixed constraint to the world with at most
+``human.hold_force_n`` per axis (PyBullet ``createConstraint`` JOINT_FIXED,
+``changeConstraint`` with the pose and ``maxForce``); an external force of m g each step
+cancels gravity, so the constraint's force is all for the pose. While the robot is far
+(``steer(t, drive=False)``) the bodies are put at their poses (as kinematic bodies are),
+at rest; near it they are driven every physics step and trail
+the motion by ``LAG_STEPS`` physics steps (17 ms at 240 Hz). They collide with the
+robot's moving links (and the scene's dynamic objects) only: not with each other, the
+floor or the pedestal. ``human.yielding = false``: static bodies of infinite mass, moved by
+``resetBasePositionAndOrientation``."""
 
 from __future__ import annotations
 
@@ -10,8 +23,19 @@ from typing import Protocol
 
 import numpy as np
 
+from cobotgear_cli.safety.pfl import region_limits
 from cobotgear_cli.sim.bullet import pb
 from cobotgear_cli.sim.pose import HumanPose
+
+#: Collision groups: the human's bodies (a group of their own) collide only with the
+#: bodies of Bullet's default group (the robot's moving links, dynamic scene objects).
+HUMAN_GROUP, HUMAN_MASK = 4, 1
+GRAVITY_MPS2 = 9.81  # World's gravity (sim/world.py)
+#: How many physics steps a driven body trails a target moving at constant speed: the
+#: multibody fixed constraint corrects a quarter of its position error per step (its
+#: ``erp`` cannot be set per constraint in this PyBullet build; measured by
+#: tests/sim/test_human_bodies.py), so it settles four steps behind (17 ms at 240 Hz).
+LAG_STEPS = 4
 
 
 class HumanExtras(Protocol):
@@ -24,10 +48,12 @@ class HumanExtras(Protocol):
 
 class HumanBodies:
     """The human bodies of the world of PyBullet client ``client``; ``to_world`` maps base
-    frame points to the world frame."""
+    frame points to the world frame; ``dt_s`` is the physics step (s)."""
 
-    def __init__(self, client: int, to_world: Callable[[np.ndarray], np.ndarray]):
-        self.client, self.base_to_world = client, to_world
+    def __init__(
+        self, client: int, to_world: Callable[[np.ndarray], np.ndarray], dt_s: float
+    ) -> None:
+        self.client, self.base_to_world, self.dt_s = client, to_world, dt_s
         self.hand: int | None = None
         self._hand_at: tuple[float, ...] | None = None
         self.hand_radius_m = float("nan")
@@ -37,6 +63,88 @@ class HumanBodies:
         self.extra: dict[str, int] = {}  # whole-arm bodies by region (sim/body.py)
         self.extras: HumanExtras | None = None  # their owner (sim/body.py)
         self.extra_ids: tuple[int, ...] = ()
+        self.yielding, self.hold_force_n = False, math.inf
+        self._held: dict[int, tuple[int, float]] = {}  # body -> (constraint, mass kg)
+        self._last: dict[int, tuple[float, tuple[float, ...]]] = {}  # body -> (t, position)
+        self._driven: set[int] = set()  # yielding bodies the constraints drive now
+        self.t_s, self.drive = 0.0, False
+
+    def configure(self, yielding: bool, hold_force_n: float) -> None:
+        """The bodies' dynamics for the next run (``human.yielding``, ``hold_force_n``);
+        the hand and forearm are made anew when it changed."""
+        if (yielding, hold_force_n) == (self.yielding, self.hold_force_n):
+            return
+        self.yielding, self.hold_force_n = yielding, hold_force_n
+        for body in (self.hand, self.forearm):
+            if body is not None:
+                self.remove(body)
+        self.hand = self.forearm = None
+        self._forearm_key = None
+
+    def make(self, shape: int, region: str) -> int:
+        """A body of collision shape ``shape`` for ``region``: static, or (yielding) of the
+        region's effective mass, held by its constraint."""
+        c = self.client
+        if not self.yielding:
+            return pb.createMultiBody(0.0, shape, physicsClientId=c)
+        mass = region_limits(region).effective_mass_kg
+        body = pb.createMultiBody(mass, shape, physicsClientId=c)
+        pb.setCollisionFilterGroupMask(body, -1, HUMAN_GROUP, HUMAN_MASK, physicsClientId=c)
+        pb.changeDynamics(body, -1, linearDamping=0.0, angularDamping=0.0, physicsClientId=c)
+        cid = pb.createConstraint(
+            body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], [0, 0, 0], physicsClientId=c
+        )
+        self._held[body] = (cid, mass)
+        return body
+
+    def remove(self, body: int) -> None:
+        """Remove ``body`` (and its constraint)."""
+        held = self._held.pop(body, None)
+        if held is not None:
+            pb.removeConstraint(held[0], physicsClientId=self.client)
+        self._last.pop(body, None)
+        pb.removeBody(body, physicsClientId=self.client)
+
+    def steer(self, t_s: float, drive: bool) -> None:
+        """The moves that follow are those of time ``t_s``; ``drive``: by the constraints
+        (the robot is near), else put in place."""
+        self.t_s, self.drive = t_s, drive
+
+    def put(self, body: int, position: list[float], quat: list[float]) -> None:
+        """Move ``body`` to ``position`` (world) and ``quat``: put there (static bodies, and
+        yielding ones while far, at rest), driven there by its constraint (near), or on the
+        first driven step put ``LAG_STEPS`` physics steps behind with the velocity of the move since
+        the last one (so that the constraint need not accelerate it from rest)."""
+        c = self.client
+        held = self._held.get(body)
+        if held is None:
+            pb.resetBasePositionAndOrientation(body, position, quat, physicsClientId=c)
+            return
+        last = self._last.get(body)
+        self._last[body] = (self.t_s, tuple(position))
+        pb.changeConstraint(held[0], position, quat, maxForce=self.hold_force_n, physicsClientId=c)
+        if self.drive and body in self._driven:
+            return
+        v = np.zeros(3)  # far: at rest at the pose (no drift between the trace samples)
+        if self.drive and last is not None and self.t_s > last[0]:
+            v = (np.array(position) - np.array(last[1])) / (self.t_s - last[0])
+        at = np.array(position) - v * (LAG_STEPS * self.dt_s)
+        pb.resetBasePositionAndOrientation(body, at.tolist(), quat, physicsClientId=c)
+        pb.resetBaseVelocity(body, v.tolist(), [0.0, 0.0, 0.0], physicsClientId=c)
+        if self.drive:
+            self._driven.add(body)
+        else:
+            self._driven.discard(body)
+
+    def before_step(self) -> None:
+        """Cancel gravity on the yielding bodies for the next physics step (m g upward at
+        the centre of mass; PyBullet clears external forces after each step)."""
+        c = self.client
+        for body, (_, mass) in self._held.items():
+            pos = pb.getBasePositionAndOrientation(body, physicsClientId=c)[0]
+            pb.applyExternalForce(
+                body, -1, [0.0, 0.0, mass * GRAVITY_MPS2], pos, pb.WORLD_FRAME, physicsClientId=c
+            )
 
     @property
     def regions(self) -> dict[int, str]:
@@ -68,17 +176,20 @@ class HumanBodies:
         """The hand sphere and the forearm capsule ((elbow in base, radius m, length m), or
         None) made when their sizes changed, and placed."""
         c = self.client
+        self.t_s, self.drive = 0.0, False
+        self._last.clear()
+        self._driven.clear()
         if self.hand is None or not math.isclose(self.hand_radius_m, hand_radius_m):
             if self.hand is not None:
-                pb.removeBody(self.hand, physicsClientId=c)
+                self.remove(self.hand)
             shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=hand_radius_m, physicsClientId=c)
-            self.hand = pb.createMultiBody(0.0, shape, physicsClientId=c)
+            self.hand = self.make(shape, "hand")
             self.hand_radius_m = hand_radius_m
         self._hand_at = None
         self.move_hand(hand_in_base)
         if forearm is None:
             if self.forearm is not None:
-                pb.removeBody(self.forearm, physicsClientId=c)
+                self.remove(self.forearm)
                 self.forearm = None
                 self._forearm_key = None
         else:
@@ -86,11 +197,11 @@ class HumanBodies:
             key = (round(radius, 9), round(length, 9))
             if self.forearm is None or key != self._forearm_key:
                 if self.forearm is not None:
-                    pb.removeBody(self.forearm, physicsClientId=c)
+                    self.remove(self.forearm)
                 shape = pb.createCollisionShape(
                     pb.GEOM_CAPSULE, radius=radius, height=length, physicsClientId=c
                 )
-                self.forearm = pb.createMultiBody(0.0, shape, physicsClientId=c)
+                self.forearm = self.make(shape, "forearm")
                 self._forearm_key = key
             self._forearm_at = None
             self.move_forearm(elbow, hand_in_base)
@@ -115,9 +226,7 @@ class HumanBodies:
         w = 1.0 + z2
         quat = [0.0, 1.0, 0.0, 0.0] if w < 1e-9 else [*cross, w]
         qn = np.array(quat) / np.linalg.norm(quat)
-        pb.resetBasePositionAndOrientation(
-            self.forearm, ((e + h) / 2.0).tolist(), qn.tolist(), physicsClientId=self.client
-        )
+        self.put(self.forearm, ((e + h) / 2.0).tolist(), qn.tolist())
 
     def move_hand(self, hand_in_base: np.ndarray) -> None:
         """Place the hand sphere; a no-op when it has not moved (keeps contact caches)."""
@@ -125,9 +234,4 @@ class HumanBodies:
         if p == self._hand_at:
             return
         self._hand_at = p
-        pb.resetBasePositionAndOrientation(
-            self.hand,
-            self.base_to_world(hand_in_base).tolist(),
-            [0, 0, 0, 1],
-            physicsClientId=self.client,
-        )
+        self.put(self.hand, self.base_to_world(hand_in_base).tolist(), [0, 0, 0, 1])

@@ -23,6 +23,7 @@ def place_human(w: World, q0: np.ndarray, hand: HandMotion, h: HumanConfig) -> F
     if h.forearm or h.body == "whole_arm":
         length = hand.forearm_length_m or float(np.linalg.norm(h.elbow_offset))
         forearm = (hand.elbow_at(0.0), h.forearm_radius_m, length)
+    w.human.configure(h.yielding, h.hold_force_n)
     w.reset(q0, hand.position_at(0.0), h.radius_m, forearm)
     extra_bodies_for(w, h, hand.pose_at(0.0))
     return forearm
@@ -53,7 +54,10 @@ class HumanPlacer:
         # placed every physics step (carrying, or animated), not only when near the robot
         self.follow = every_step or bool(self.carries)
 
-    def move(self, t: float) -> None:
+    def move(self, t: float, near: bool = False) -> None:
+        """The bodies to the pose at ``t``; ``near``: the robot is near (yielding bodies
+        are driven by their constraints, ``sim/human_bodies.py``)."""
+        self.world.human.steer(t, near)
         hand = self.hand
         pose = hand.pose_at(t) if self.extras is not None else None
         self.true_hand = hand.position_at(t) if pose is None else pose.hand

@@ -25,6 +25,7 @@ from cobotgear_cli.sim.media import MediaRecorder
 from cobotgear_cli.sim.outcome import LoopStats, RunOutcome, RunSpec, SimOptions, TaskProgress
 from cobotgear_cli.sim.points import tracked_points_for
 from cobotgear_cli.sim.push import human_push
+from cobotgear_cli.sim.safety_stop import SafetyStop
 from cobotgear_cli.sim.scene import Scene
 from cobotgear_cli.sim.setup import (
     FAR_AWAY_IN_BASE,
@@ -80,6 +81,7 @@ class _Episode:
         self.task = TaskRun(cfg.task, plan, hand.end_s if self.human.carries else 0.0)
         self.trace = TraceRecorder(self.model.n_joints, points.columns)
         self.on_time = opts.on_time
+        self.stop = SafetyStop(world, cfg.robot.safety_stop, 1.0 / cfg.sim.physics_hz)
 
     def run(self) -> RunOutcome:
         sim = self.spec.config.sim
@@ -97,7 +99,7 @@ class _Episode:
             need_trace = step % n_trace == 0
             near = contacts.check or human.follow or world.free_drive
             if human.moving and (need_trace or near):  # far: placed at the trace samples only
-                human.move(t)
+                human.move(t, near)
             if need_tick or need_trace or world.free_drive:
                 q, dq = world.joint_state()
                 self.robot = (q, dq, self.model.kinematics(q))
@@ -116,6 +118,7 @@ class _Episode:
             world.step()
             if contacts.check:
                 contacts.after_step(t + dt, step, world.free_drive)
+            self.stop.after_step(t + dt, contacts.check, need_trace)
             if need_trace:
                 contacts.scene_sample(world.scene_in_contact(self._scene_ignore()))
             step += 1
@@ -194,4 +197,6 @@ class _Episode:
             faults_injected=self.control.tracker.injected_ticks,
             contact_events=self.contacts.monitor.finish(),
             ssm_violation_s=round(self.contacts.monitor.ssm_violation_s, 9),
+            safety_stops=self.stop.stops,
+            safety_stop_s=round(self.stop.stopped_s, 9),
         )

@@ -106,3 +106,5 @@ class RunOutcome:
     faults_injected: int = 0
     contact_events: tuple[ContactEvent, ...] = ()  # per (robot body, human region) pair
     ssm_violation_s: float = 0.0  # moving robot within S_p of the human (sim/contacts.py)
+    safety_stops: int = 0  # the robot's protective stops (sim/safety_stop.py)
+    safety_stop_s: float = 0.0  # time in them, s

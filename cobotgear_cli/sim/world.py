@@ -87,9 +87,10 @@ class World(Proximity):
             pb.changeDynamics(
                 self.robot, j, linearDamping=0.0, angularDamping=0.0, physicsClientId=c
             )
-        self.human = HumanBodies(c, self.base_to_world)
+        self.human = HumanBodies(c, self.base_to_world, 1.0 / spec.physics_hz)
         self.scene_bodies: list[int] = [self.floor, self.pedestal]
         self.free_drive = False
+        self.halted = False  # the robot's protective stop holds it (sim/safety_stop.py)
         efforts = list(spec.effort_limits_nm)
         self.motors = Motors(c, self.robot, self.joints, efforts, 1.0 / spec.physics_hz)
 
@@ -124,6 +125,7 @@ class World(Proximity):
         for j, qj in zip(self.joints, q0, strict=True):
             pb.resetJointState(self.robot, j, float(qj), 0.0, physicsClientId=c)
         self.human.place(hand_in_base, hand_radius_m, forearm)
+        self.halted = False
         self.motors.set(np.zeros(len(self.joints)))
         self.command_velocity(np.zeros(len(self.joints)))
 
@@ -146,7 +148,7 @@ class World(Proximity):
         in joint-velocity space); ``inf`` sets it at once (the protective stop's own ramp).
         The target is held until the next command. Leaves free drive."""
         self.free_drive = False
-        self.motors.speedj(dq_radps, accel_radps2)
+        self.motors.speedj(0.0 * dq_radps if self.halted else dq_radps, accel_radps2)
 
     def enter_free_drive(self) -> None:
         """Free drive: from now on the motors take ``free_drive_velocity`` commands."""
@@ -155,9 +157,18 @@ class World(Proximity):
     def free_drive_velocity(self, dq_radps: np.ndarray) -> None:
         """The free-drive admittance's joint speeds for this step, set at once."""
         self.free_drive = True
-        self.motors.speedj(dq_radps, math.inf)
+        self.motors.speedj(0.0 * dq_radps if self.halted else dq_radps, math.inf)
+
+    def halt(self, on: bool) -> None:
+        """The robot's protective stop (``sim/safety_stop.py``): from ``on`` the motors
+        brake to zero speed at their effort limits and every command is held at zero;
+        ``False`` lets the next command through."""
+        self.halted = on
+        if on:
+            self.motors.speedj(np.zeros(len(self.joints)), math.inf)
 
     def step(self) -> None:
+        self.human.before_step()
         pb.stepSimulation(physicsClientId=self.client)
         if self.motors.ramping:
             self.motors.advance()

@@ -37,6 +37,8 @@ EVAL_COLUMNS = [
     "free_drive_entries",
     "protective_stops",
     *MODE_TIME_COLUMNS,
+    "safety_stops",
+    "time_safety_stop_s",
     "worst_case",
     "episode_kind",
     "config_hash",
@@ -82,6 +84,8 @@ def run_episode(ep: Episode) -> dict[str, object]:
     }
     for col in MODE_TIME_COLUMNS:
         row[col] = round(getattr(s, col), 6)
+    row["safety_stops"] = s.safety_stops
+    row["time_safety_stop_s"] = round(s.time_safety_stop_s, 6)
     row["worst_case"] = ep.worst_case
     row["episode_kind"] = ep.kind
     row["config_hash"] = spec.config_hash

@@ -153,6 +153,21 @@ class EpisodeDraw(Protocol):
     sets: tuple[str, ...]
 
 
+def one_episode(
+    task: str,
+    seed: int,
+    episode: int,
+    controller: str,
+    distribution: str = DEFAULT_DISTRIBUTION,
+) -> Episode:
+    """Episode number ``episode`` of an evaluation of ``task`` with run seed ``seed``, for
+    ``controller``: the job :func:`episode_jobs` makes for it (the default tracked points,
+    no grid cell, no experiment file or ``--set`` items), to rerun exactly that one."""
+    es = episode_seed(seed, episode)
+    values, worst, kind = episode_values(task, es, distribution)
+    return Episode(task, episode, controller, es, values, worst, (), kind)
+
+
 def episode_jobs(
     req: EpisodeDraw, cell: tuple[tuple[str, Any], ...] = (), episodes: int | None = None
 ) -> list[Episode]:
