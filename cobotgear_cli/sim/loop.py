@@ -199,4 +199,5 @@ class _Episode:
             ssm_violation_s=round(self.contacts.monitor.ssm_violation_s, 9),
             safety_stops=self.stop.stops,
             safety_stop_s=round(self.stop.stopped_s, 9),
+            safety_peaks=tuple(self.stop.peak.values()),
         )

@@ -108,3 +108,5 @@ class RunOutcome:
     ssm_violation_s: float = 0.0  # moving robot within S_p of the human (sim/contacts.py)
     safety_stops: int = 0  # the robot's protective stops (sim/safety_stop.py)
     safety_stop_s: float = 0.0  # time in them, s
+    #: the largest force (N), power (W) and momentum (kg m/s) the protective stop measured
+    safety_peaks: tuple[float, float, float] = (0.0, 0.0, 0.0)

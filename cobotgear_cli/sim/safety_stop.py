@@ -20,7 +20,8 @@ manual's worst-case detection time): the motors are driven to zero speed at thei
 limits and held there (``World.halt``), whatever the controller commands. The robot
 resumes once no robot-human contact and no limit violation has been seen for
 ``clear_s`` (a real UR waits for an acknowledgement; the simulation assumes one after
-that time). The stop's time counts in the task time, so in the overhead.
+that time). The stop's time counts in the task time, so in the overhead. Disabled
+(``enabled = false``), it still measures (``peak``) but never stops the robot.
 """
 
 from __future__ import annotations
@@ -84,11 +85,11 @@ class SafetyStop:
         """After the physics step ending at ``t_s``: measure (``near``: contacts are
         checked; ``sample``: a trace sample), latch, stop and resume."""
         cfg = self.cfg
-        if not cfg.enabled:
-            return
         force, power, mom, touching = self.measure(near, near or sample)
         for key, v in (("force_n", force), ("power_w", power), ("momentum_kgmps", mom)):
             self.peak[key] = max(self.peak[key], v)
+        if not cfg.enabled:  # measured (the peaks), never stopped
+            return
         over = force > cfg.force_n or power > cfg.power_w or mom > cfg.momentum_kgmps
         if self.active:
             self.stopped_s += self.dt_s

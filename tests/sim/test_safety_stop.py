@@ -1,0 +1,55 @@
+"""The robot's protective stop on UR's general safety limits (sim/safety_stop.py): a robot
+that drives into a held hand (controller ``none``) stops; the same push with the stop
+disabled exceeds the force limit (the negative control)."""
+
+import pytest
+
+from cobotgear_cli.config import load_config
+from cobotgear_cli.sim.loop import simulate
+from cobotgear_cli.study.runs import plan
+
+
+def push(tmp_path, enabled: bool):
+    cfg = load_config(
+        "point-to-point",
+        values={
+            "controller.kind": "none",
+            "task.timeout_s": 8.0,
+            "robot.safety_stop.enabled": enabled,
+        },
+    )
+    runs = plan(cfg, tmp_path, sweep="d_at", values=[0.2]).runs
+    spec = next(s for s in runs if s.scenario.name == "in_path")
+    return spec.config, simulate(spec)
+
+
+@pytest.fixture(scope="module")
+def pushes(tmp_path_factory):
+    return {on: push(tmp_path_factory.mktemp(str(on)), on) for on in (True, False)}
+
+
+def test_without_the_stop_the_push_exceeds_the_force_limit(pushes):
+    cfg, out = pushes[False]
+    force_n, _, _ = out.safety_peaks
+    assert out.safety_stops == 0
+    assert force_n > cfg.robot.safety_stop.force_n
+
+
+def test_the_stop_halts_the_pinned_robot_and_counts_its_time(pushes):
+    cfg, out = pushes[True]
+    stop = cfg.robot.safety_stop
+    assert out.safety_stops >= 1
+    assert out.safety_stop_s >= min(stop.clear_s, 1.0) - 1e-9
+    # the robot pushed for at most the detection time: the force it built up then is
+    # bounded by the hand's hold force (per axis, sqrt 3 for the three axes together)
+    force_n, _, _ = out.safety_peaks
+    assert force_n > stop.force_n
+    assert force_n <= 3**0.5 * cfg.human.hold_force_n + 1e-6
+
+
+def test_the_stop_ends_in_the_task_time(pushes):
+    """Stopped time is simulated time: the stopped run takes longer to get anywhere."""
+    (_, on), (_, off) = pushes[True], pushes[False]
+    tcp_on = on.trace[["tcp_x", "tcp_y", "tcp_z"]].to_numpy()
+    tcp_off = off.trace[["tcp_x", "tcp_y", "tcp_z"]].to_numpy()
+    assert abs(tcp_on[-1][0] - tcp_on[0][0]) < abs(tcp_off[-1][0] - tcp_off[0][0])
