@@ -90,7 +90,10 @@ class HumanBodies:
         mass = region_limits(region).effective_mass_kg
         body = pb.createMultiBody(mass, shape, physicsClientId=c)
         pb.setCollisionFilterGroupMask(body, -1, HUMAN_GROUP, HUMAN_MASK, physicsClientId=c)
-        pb.changeDynamics(body, -1, linearDamping=0.0, angularDamping=0.0, physicsClientId=c)
+        pb.changeDynamics(
+            body, -1, linearDamping=0.0, angularDamping=0.0, contactProcessingThreshold=0.0,
+            physicsClientId=c,
+        )
         cid = pb.createConstraint(
             body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], [0, 0, 0], physicsClientId=c
         )
