@@ -72,6 +72,13 @@ class HumanConfig(_Model):
         description="the most force (N, per axis) that holds a body to its pose: twice the "
         "largest quasi-static limit (forearm, 160 N)",
     )
+    return_speed_mps: float = Field(
+        0.5,
+        gt=0.0,
+        le=10.0,
+        description="a yielding body pushed off its pose returns at no more than the "
+        "motion's speed plus this, m/s (assumed)",
+    )
 
     @field_validator("motion")
     @classmethod

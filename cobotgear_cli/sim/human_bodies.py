@@ -9,10 +9,12 @@ held to the motion's pose by a fixed constraint to the world with at most
 ``changeConstraint`` with the pose and ``maxForce``); an external force of m g each step
 cancels gravity, so the constraint's force is all for the pose. While the robot is far
 (``steer(t, drive=False)``) the bodies are put at their poses (as kinematic bodies are),
-at rest; near it they are driven every physics step and trail
-the motion by ``LAG_STEPS`` physics steps (17 ms at 240 Hz). They collide with the
+at rest; near it they are driven every physics step and trail the motion by
+``LAG_STEPS`` physics steps (17 ms at 240 Hz); a body pushed off its pose returns to it at
+no more than the motion's speed plus ``human.return_speed_mps``. They collide with the
 robot's moving links (and the scene's dynamic objects) only: not with each other, the
-floor or the pedestal. ``human.yielding = false``: static bodies of infinite mass, moved by
+floor or the pedestal; only penetrating contacts are solved. ``human.yielding = false``:
+static bodies of infinite mass, moved by
 ``resetBasePositionAndOrientation``."""
 
 from __future__ import annotations
@@ -63,15 +65,16 @@ class HumanBodies:
         self.extra: dict[str, int] = {}  # whole-arm bodies by region (sim/body.py)
         self.extras: HumanExtras | None = None  # their owner (sim/body.py)
         self.extra_ids: tuple[int, ...] = ()
-        self.yielding, self.hold_force_n = False, math.inf
+        self.yielding, self.hold_force_n, self.return_speed_mps = False, math.inf, math.inf
         self._held: dict[int, tuple[int, float]] = {}  # body -> (constraint, mass kg)
         self._last: dict[int, tuple[float, tuple[float, ...]]] = {}  # body -> (t, position)
         self._driven: set[int] = set()  # yielding bodies the constraints drive now
         self.t_s, self.drive = 0.0, False
 
-    def configure(self, yielding: bool, hold_force_n: float) -> None:
-        """The bodies' dynamics for the next run (``human.yielding``, ``hold_force_n``);
-        the hand and forearm are made anew when it changed."""
+    def configure(self, yielding: bool, hold_force_n: float, return_speed_mps: float) -> None:
+        """The bodies' dynamics for the next run (``human.yielding``, ``hold_force_n``,
+        ``return_speed_mps``); the hand and forearm are made anew when they changed."""
+        self.return_speed_mps = return_speed_mps
         if (yielding, hold_force_n) == (self.yielding, self.hold_force_n):
             return
         self.yielding, self.hold_force_n = yielding, hold_force_n
@@ -91,7 +94,11 @@ class HumanBodies:
         body = pb.createMultiBody(mass, shape, physicsClientId=c)
         pb.setCollisionFilterGroupMask(body, -1, HUMAN_GROUP, HUMAN_MASK, physicsClientId=c)
         pb.changeDynamics(
-            body, -1, linearDamping=0.0, angularDamping=0.0, contactProcessingThreshold=0.0,
+            body,
+            -1,
+            linearDamping=0.0,
+            angularDamping=0.0,
+            contactProcessingThreshold=0.0,
             physicsClientId=c,
         )
         cid = pb.createConstraint(
@@ -125,9 +132,13 @@ class HumanBodies:
             return
         last = self._last.get(body)
         self._last[body] = (self.t_s, tuple(position))
-        pb.changeConstraint(held[0], position, quat, maxForce=self.hold_force_n, physicsClientId=c)
         if self.drive and body in self._driven:
+            target = self._toward(body, np.array(position), last)
+            pb.changeConstraint(
+                held[0], target.tolist(), quat, maxForce=self.hold_force_n, physicsClientId=c
+            )
             return
+        pb.changeConstraint(held[0], position, quat, maxForce=self.hold_force_n, physicsClientId=c)
         v = np.zeros(3)  # far: at rest at the pose (no drift between the trace samples)
         if self.drive and last is not None and self.t_s > last[0]:
             v = (np.array(position) - np.array(last[1])) / (self.t_s - last[0])
@@ -138,6 +149,23 @@ class HumanBodies:
             self._driven.add(body)
         else:
             self._driven.discard(body)
+
+    def _toward(
+        self, body: int, pose: np.ndarray, last: tuple[float, tuple[float, ...]] | None
+    ) -> np.ndarray:
+        """The driven body's constraint target: the pose, or, when the body has been pushed
+        off it, the point toward it that the constraint reaches at no more than the
+        motion's own speed plus ``return_speed_mps`` (a displaced limb comes back
+        deliberately, not at the hold force's acceleration: a 4.4 kg head released 0.2 m
+        off its pose would spring back at sqrt(2 F d / m) = 7 m/s)."""
+        x = np.array(pb.getBasePositionAndOrientation(body, physicsClientId=self.client)[0])
+        v = 0.0
+        if last is not None and self.t_s > last[0]:
+            v = float(np.linalg.norm(pose - np.array(last[1]))) / (self.t_s - last[0])
+        reach_m = (v + self.return_speed_mps) * LAG_STEPS * self.dt_s
+        off = pose - x
+        n = float(np.linalg.norm(off))
+        return pose if n <= reach_m else x + off * (reach_m / n)
 
     def before_step(self) -> None:
         """Cancel gravity on the yielding bodies for the next physics step (m g upward at
