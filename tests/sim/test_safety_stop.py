@@ -53,3 +53,12 @@ def test_the_stop_ends_in_the_task_time(pushes):
     tcp_on = on.trace[["tcp_x", "tcp_y", "tcp_z"]].to_numpy()
     tcp_off = off.trace[["tcp_x", "tcp_y", "tcp_z"]].to_numpy()
     assert abs(tcp_on[-1][0] - tcp_on[0][0]) < abs(tcp_off[-1][0] - tcp_off[0][0])
+
+
+def test_the_same_push_gives_the_same_trace(tmp_path, pushes):
+    """Yielding bodies and the stop keep a run deterministic: the same seed and config
+    give the identical trace and counts."""
+    _, first = pushes[True]
+    _, again = push(tmp_path, True)
+    assert first.trace.equals(again.trace)
+    assert (again.safety_stops, again.safety_stop_s) == (first.safety_stops, first.safety_stop_s)

@@ -24,7 +24,13 @@ from cobotgear_cli.study.crossing import (
     crossing_values,
     first_pose_clear,
 )
-from cobotgear_cli.study.episodes import Episode, episode_jobs, episode_seed, episode_values
+from cobotgear_cli.study.episodes import (
+    Episode,
+    episode_jobs,
+    episode_seed,
+    episode_values,
+    one_episode,
+)
 from cobotgear_cli.study.nominal import nominal_path
 from cobotgear_cli.study.request import EvaluationRequest
 
@@ -238,3 +244,11 @@ def test_pick_and_place_episodes_are_valid_and_start_clear():
         motion = human_motion(cfg, cfg.human.scenarios()[0], 0)
         q0, _ = start_configuration(model, cfg)
         check_start_clear(cfg, cfg.human.scenarios()[0], q0, motion)
+
+
+def test_one_episode_is_the_job_the_evaluation_makes_for_it():
+    """The seam that reruns one episode of an evaluation (issue 17: episodes 101, 401, 467
+    of evaluation-500) builds exactly the job ``episode_jobs`` makes for it."""
+    jobs = episode_jobs(EvaluationRequest("triangle", 4, ("none", "cobotgear"), seed=7))
+    assert one_episode("triangle", 7, 3, "cobotgear") == jobs[7]
+    assert one_episode("triangle", 7, 2, "cobotgear") != jobs[7]  # negative control
