@@ -79,6 +79,13 @@ class HumanConfig(_Model):
         description="a yielding body pushed off its pose returns at no more than the "
         "motion's speed plus this, m/s (assumed)",
     )
+    release_m: float = Field(
+        0.1,
+        gt=0.0,
+        le=10.0,
+        description="a yielding body held this far off its pose is put back at the pose "
+        "once it would not touch the robot there, m (assumed)",
+    )
 
     @field_validator("motion")
     @classmethod

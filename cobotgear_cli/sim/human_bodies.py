@@ -11,7 +11,9 @@ cancels gravity, so the constraint's force is all for the pose. While the robot 
 (``steer(t, drive=False)``) the bodies are put at their poses (as kinematic bodies are),
 at rest; near it they are driven every physics step and trail the motion by
 ``LAG_STEPS`` physics steps (17 ms at 240 Hz); a body pushed off its pose returns to it at
-no more than the motion's speed plus ``human.return_speed_mps``. They collide with the
+no more than the motion's speed plus ``human.return_speed_mps``, and one held more than
+``human.release_m`` off it is put back at its pose once that pose is clear of the robot
+(the person has gone round the robot, not through it). They collide with the
 robot's moving links (and the scene's dynamic objects) only: not with each other, the
 floor or the pedestal; only penetrating contacts are solved. ``human.yielding = false``:
 static bodies of infinite mass, moved by
@@ -49,13 +51,14 @@ class HumanExtras(Protocol):
 
 
 class HumanBodies:
-    """The human bodies of the world of PyBullet client ``client``; ``to_world`` maps base
-    frame points to the world frame; ``dt_s`` is the physics step (s)."""
+    """The human bodies of the world of PyBullet client ``client`` with the robot
+    ``robot``; ``to_world`` maps base frame points to the world frame; ``dt_s`` is the
+    physics step (s)."""
 
     def __init__(
-        self, client: int, to_world: Callable[[np.ndarray], np.ndarray], dt_s: float
+        self, client: int, robot: int, to_world: Callable[[np.ndarray], np.ndarray], dt_s: float
     ) -> None:
-        self.client, self.base_to_world, self.dt_s = client, to_world, dt_s
+        self.client, self.robot, self.base_to_world, self.dt_s = client, robot, to_world, dt_s
         self.hand: int | None = None
         self._hand_at: tuple[float, ...] | None = None
         self.hand_radius_m = float("nan")
@@ -66,15 +69,20 @@ class HumanBodies:
         self.extras: HumanExtras | None = None  # their owner (sim/body.py)
         self.extra_ids: tuple[int, ...] = ()
         self.yielding, self.hold_force_n, self.return_speed_mps = False, math.inf, math.inf
+        self.release_m = math.inf
+        self._shapes: dict[int, int] = {}  # yielding body -> its collision shape
         self._held: dict[int, tuple[int, float]] = {}  # body -> (constraint, mass kg)
         self._last: dict[int, tuple[float, tuple[float, ...]]] = {}  # body -> (t, position)
         self._driven: set[int] = set()  # yielding bodies the constraints drive now
         self.t_s, self.drive = 0.0, False
 
-    def configure(self, yielding: bool, hold_force_n: float, return_speed_mps: float) -> None:
+    def configure(
+        self, yielding: bool, hold_force_n: float, return_speed_mps: float, release_m: float
+    ) -> None:
         """The bodies' dynamics for the next run (``human.yielding``, ``hold_force_n``,
-        ``return_speed_mps``); the hand and forearm are made anew when they changed."""
-        self.return_speed_mps = return_speed_mps
+        ``return_speed_mps``, ``release_m``); the hand and forearm are made anew when the
+        first two changed."""
+        self.return_speed_mps, self.release_m = return_speed_mps, release_m
         if (yielding, hold_force_n) == (self.yielding, self.hold_force_n):
             return
         self.yielding, self.hold_force_n = yielding, hold_force_n
@@ -105,6 +113,7 @@ class HumanBodies:
             body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], [0, 0, 0], physicsClientId=c
         )
         self._held[body] = (cid, mass)
+        self._shapes[body] = shape
         return body
 
     def remove(self, body: int) -> None:
@@ -113,6 +122,7 @@ class HumanBodies:
         if held is not None:
             pb.removeConstraint(held[0], physicsClientId=self.client)
         self._last.pop(body, None)
+        self._shapes.pop(body, None)
         pb.removeBody(body, physicsClientId=self.client)
 
     def steer(self, t_s: float, drive: bool) -> None:
@@ -133,11 +143,13 @@ class HumanBodies:
         last = self._last.get(body)
         self._last[body] = (self.t_s, tuple(position))
         if self.drive and body in self._driven:
-            target = self._toward(body, np.array(position), last)
-            pb.changeConstraint(
-                held[0], target.tolist(), quat, maxForce=self.hold_force_n, physicsClientId=c
-            )
-            return
+            target = self._toward(body, np.array(position), quat, last)
+            if target is not None:
+                pb.changeConstraint(
+                    held[0], target.tolist(), quat, maxForce=self.hold_force_n, physicsClientId=c
+                )
+                return
+            self._driven.discard(body)  # released: put at its pose as on a first driven step
         pb.changeConstraint(held[0], position, quat, maxForce=self.hold_force_n, physicsClientId=c)
         v = np.zeros(3)  # far: at rest at the pose (no drift between the trace samples)
         if self.drive and last is not None and self.t_s > last[0]:
@@ -151,20 +163,40 @@ class HumanBodies:
             self._driven.discard(body)
 
     def _toward(
-        self, body: int, pose: np.ndarray, last: tuple[float, tuple[float, ...]] | None
-    ) -> np.ndarray:
+        self,
+        body: int,
+        pose: np.ndarray,
+        quat: list[float],
+        last: tuple[float, tuple[float, ...]] | None,
+    ) -> np.ndarray | None:
         """The driven body's constraint target: the pose, or, when the body has been pushed
         off it, the point toward it that the constraint reaches at no more than the
         motion's own speed plus ``return_speed_mps`` (a displaced limb comes back
         deliberately, not at the hold force's acceleration: a 4.4 kg head released 0.2 m
-        off its pose would spring back at sqrt(2 F d / m) = 7 m/s)."""
-        x = np.array(pb.getBasePositionAndOrientation(body, physicsClientId=self.client)[0])
-        v = 0.0
+        off its pose would spring back at sqrt(2 F d / m) = 7 m/s). None (release it to its
+        pose) when it is more than ``release_m`` off its pose and the body would not touch
+        the robot there: the person has gone round the robot, not through it."""
+        c = self.client
+        x = np.array(pb.getBasePositionAndOrientation(body, physicsClientId=c)[0])
+        v = np.zeros(3)
         if last is not None and self.t_s > last[0]:
-            v = float(np.linalg.norm(pose - np.array(last[1]))) / (self.t_s - last[0])
-        reach_m = (v + self.return_speed_mps) * LAG_STEPS * self.dt_s
+            v = (pose - np.array(last[1])) / (self.t_s - last[0])
         off = pose - x
         n = float(np.linalg.norm(off))
+        if n > self.release_m:
+            at = (pose - v * (LAG_STEPS * self.dt_s)).tolist()
+            free = not pb.getClosestPoints(
+                self.robot,
+                -1,
+                0.0,
+                collisionShapeB=self._shapes[body],
+                collisionShapePositionB=at,
+                collisionShapeOrientationB=quat,
+                physicsClientId=c,
+            )
+            if free:
+                return None
+        reach_m = (float(np.linalg.norm(v)) + self.return_speed_mps) * LAG_STEPS * self.dt_s
         return pose if n <= reach_m else x + off * (reach_m / n)
 
     def before_step(self) -> None:

@@ -23,7 +23,7 @@ def place_human(w: World, q0: np.ndarray, hand: HandMotion, h: HumanConfig) -> F
     if h.forearm or h.body == "whole_arm":
         length = hand.forearm_length_m or float(np.linalg.norm(h.elbow_offset))
         forearm = (hand.elbow_at(0.0), h.forearm_radius_m, length)
-    w.human.configure(h.yielding, h.hold_force_n, h.return_speed_mps)
+    w.human.configure(h.yielding, h.hold_force_n, h.return_speed_mps, h.release_m)
     w.reset(q0, hand.position_at(0.0), h.radius_m, forearm)
     extra_bodies_for(w, h, hand.pose_at(0.0))
     return forearm

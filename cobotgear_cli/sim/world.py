@@ -87,7 +87,7 @@ class World(Proximity):
             pb.changeDynamics(
                 self.robot, j, linearDamping=0.0, angularDamping=0.0, physicsClientId=c
             )
-        self.human = HumanBodies(c, self.base_to_world, 1.0 / spec.physics_hz)
+        self.human = HumanBodies(c, self.robot, self.base_to_world, 1.0 / spec.physics_hz)
         self.scene_bodies: list[int] = [self.floor, self.pedestal]
         self.free_drive = False
         self.halted = False  # the robot's protective stop holds it (sim/safety_stop.py)

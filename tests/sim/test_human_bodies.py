@@ -17,7 +17,7 @@ Q_AWAY = np.array([0.0, -1.5, 0.0, 0.0, 0.0, 0.0])
 
 def world(yielding: bool, hold_n: float = 320.0):
     w = world_for(load_config("triangle"))
-    w.human.configure(yielding, hold_n, 0.5)
+    w.human.configure(yielding, hold_n, 0.5, 0.1)
     w.reset(Q_AWAY, HAND, 0.04, (HAND + np.array([0.0, 0.25, -0.1]), 0.035, 0.25))
     return w
 
