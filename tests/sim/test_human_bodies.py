@@ -9,10 +9,18 @@ from cobotgear_cli.config import load_config
 from cobotgear_cli.safety.pfl import REGION_LIMITS
 from cobotgear_cli.sim.bullet import pb
 from cobotgear_cli.sim.human_bodies import LAG_STEPS
-from cobotgear_cli.sim.setup import world_for
+from cobotgear_cli.sim.setup import forget_worlds, world_for
 
 HAND = np.array([0.0, 1.3, 0.6])  # base frame, m: well away from the robot below
 Q_AWAY = np.array([0.0, -1.5, 0.0, 0.0, 0.0, 0.0])
+
+
+@pytest.fixture(scope="module", autouse=True)
+def fresh_world_after():
+    """These tests configure and push the shared world's bodies by hand: later tests in
+    this process get a new world."""
+    yield
+    forget_worlds()
 
 
 def world(yielding: bool, hold_n: float = 320.0):

@@ -6,6 +6,7 @@ import pytest
 
 from cobotgear_cli.config import load_config
 from cobotgear_cli.sim.loop import simulate
+from cobotgear_cli.sim.setup import forget_worlds
 from cobotgear_cli.study.runs import plan
 
 
@@ -21,6 +22,14 @@ def push(tmp_path, enabled: bool):
     runs = plan(cfg, tmp_path, sweep="d_at", values=[0.2]).runs
     spec = next(s for s in runs if s.scenario.name == "in_path")
     return spec.config, simulate(spec)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def fresh_world_after():
+    """The pushes end with the tool pressed on the hand; PyBullet keeps that contact
+    manifold until the next step, so later tests in this process get a new world."""
+    yield
+    forget_worlds()
 
 
 @pytest.fixture(scope="module")
