@@ -92,6 +92,10 @@ class RunSummary:
     pfl_exceeded_urdf: bool = False
     pfl_exceeded_annex_a: bool = False
     pfl_exceeded_robot_share: bool = False
+    #: the robot's own protective stops on UR's general safety limits (sim/safety_stop.py;
+    #: not the controller's ``protective_stop`` mode, counted in ``protective_stops``)
+    safety_stops: int = 0
+    time_safety_stop_s: float = 0.0
 
     def as_row(self) -> dict[str, object]:
         return asdict(self)
@@ -204,6 +208,8 @@ def summarize(outcome: OutcomeView, sweep: str, baseline: OutcomeView | None = N
         pfl_exceeded_urdf=pfl.pfl_exceeded_urdf,
         pfl_exceeded_annex_a=pfl.pfl_exceeded_annex_a,
         pfl_exceeded_robot_share=pfl.pfl_exceeded_robot_share,
+        safety_stops=outcome.safety_stops,
+        time_safety_stop_s=outcome.safety_stop_s,
     )
 
 
