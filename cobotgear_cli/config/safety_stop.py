@@ -19,7 +19,10 @@ class SafetyStopConfig(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
     enabled: bool = Field(
-        True, description="false: the robot has no protective stop (the reading before I31)"
+        False,
+        description="true: the robot stops on its general limits (I31). Off by default: a "
+        "run that ends stopped leaves solver state in the process's reused PyBullet world, "
+        "so the next run there differs in its last digits (tests/sim/test_run_order.py)",
     )
     force_n: float = Field(
         150.0, gt=0.0, le=1e4, description="force the robot exerts on the human, N (assumed)"

@@ -61,6 +61,7 @@ _HAND = frozenset(
 _FIELD = frozenset(
     {"d_at", "d_act", "d_dct", "blend", "blend_length_m", "blend_taper_m", "tau_per_m"}
     | {"k_ca1", "k_rep", "rho_min_m", "velocity_source", "robot_point", "v_rest_mps"}
+    | {"free_drive_distance", "goal_guard", "goal_clearance_m", "goal_standoff_m"}
 )
 _TYPES = frozenset(
     {"theta_obs_deg", "type_hysteresis_deg", "k_ca2", "k_ca3", "angle_velocity"}

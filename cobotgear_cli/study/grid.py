@@ -27,6 +27,7 @@ from cobotgear_cli.analysis.comparison import comparison
 from cobotgear_cli.analysis.pareto import mark_front, rate_columns
 from cobotgear_cli.errors import Interrupted
 from cobotgear_cli.outputs import atomic_write_csv, atomic_write_text, write_json
+from cobotgear_cli.precision import quantize_frame
 from cobotgear_cli.study.evaluate import evaluate_cells
 from cobotgear_cli.study.request import EvaluationRequest
 
@@ -56,7 +57,9 @@ def run_grid(req: EvaluationRequest, progress: Callable[[int], None] | None = No
         for k, (key, value) in enumerate(cell.values):
             cmp.insert(1 + k, key, str(value) if isinstance(value, list) else value)
         rows.append(cmp)
-    table = mark_front(pd.concat(rows, ignore_index=True))
+    # the figure and the recommendation read the table as written (6 decimals), as
+    # `cobotgear figures` does: the same bytes either way
+    table = quantize_frame(mark_front(pd.concat(rows, ignore_index=True)))
     atomic_write_csv(out / "grid.csv", table)
     write_json(
         out / "grid.json",

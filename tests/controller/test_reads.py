@@ -31,6 +31,9 @@ _EDGE = {
     "type_hysteresis_deg": "an angle within 1.1 deg of theta_OBS",
     "c_rule": "a rotation sense that flips during one avoidance",
     "goal_first": "a hand beyond the goal",
+    "goal_guard": "a hand at the goal (I26)",
+    "goal_clearance_m": "a hand at the goal (I26)",
+    "goal_standoff_m": "a hand at the goal (I26)",
 }
 #: Keys one controller reads only in a situation the battery does not stage.
 _EDGE_OF = {

@@ -133,7 +133,8 @@ def _side_approach(peak_duration_s: float) -> dict:
 
 def test_free_drive_on_the_surface_gap_comes_before_the_side_contact(tmp_path):
     """I27 on the issue's own (1.4 m/s) reach; the printed distance touches (control)."""
-    surface = _run_case(tmp_path / "surface", _side_approach(0.4))
+    # the geometries experiment keeps the printed distance (section III); the case asks
+    surface = _run_case(tmp_path / "surface", _side_approach(0.4), free_drive_distance="surface")
     printed = _run_case(tmp_path / "centre", _side_approach(0.4), free_drive_distance="centre")
     assert surface["contact_steps"] == 0 and surface["passes"]
     assert printed["contact_steps"] > 0  # negative control: no free drive before contact

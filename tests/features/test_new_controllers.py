@@ -61,9 +61,12 @@ def test_point_jacobians_only_for_the_controller_that_asks():
         name: wants_point_jacobians(make_controller(ControllerParams(kind=name), limits))
         for name in ("none", "cobotgear", "ssm", "cobotgear-arm", "cbf")
     }
+    printed = ControllerParams(kind="cobotgear", goal_guard=False, free_drive_distance="centre")
+    # cobotgear reads the link capsules for its repairs I26 and I27 only
+    assert not wants_point_jacobians(make_controller(printed, limits))
     assert asks == {
         "none": False,
-        "cobotgear": False,
+        "cobotgear": True,
         "ssm": True,
         "cobotgear-arm": True,
         "cbf": True,

@@ -124,7 +124,9 @@ def ticks(c, offset, n: int = 3) -> list:
 
 @pytest.mark.parametrize("name", CONTROLLER_NAMES)
 def test_every_controller_steps_a_seven_joint_arm(name):
-    c = make_controller(ControllerParams(kind=name), LIMITS)
+    # the hand ahead of the tool is within d_ACT of its surface: with the surface gap (I27)
+    # the arm law would hand over to free drive; the printed distance keeps it avoiding
+    c = make_controller(ControllerParams(kind=name, free_drive_distance="centre"), LIMITS)
     far = ticks(c, np.array([0.0, -1.5, 0.0]))[-1]
     assert far.mode is Mode.POSITION and far.dq_radps.shape == (7,)
     assert np.abs(far.dq_radps).max() > 0.0
@@ -144,7 +146,9 @@ def test_every_controller_steps_a_seven_joint_arm(name):
 
 @pytest.mark.parametrize("combine", ["weighted", "null_space"])
 def test_the_arm_law_combines_seven_joint_rows(combine):
-    p = ControllerParams(kind="cobotgear-arm", arm=ArmParams(combine=combine))
+    p = ControllerParams(
+        kind="cobotgear-arm", arm=ArmParams(combine=combine), free_drive_distance="centre"
+    )
     c = make_controller(p, LIMITS)
     out = ticks(c, AHEAD)[-1]
     assert c.last_rows and out.dq_radps.shape == (7,) and np.all(np.isfinite(out.dq_radps))

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cobotgear_cli.config import load_config
-from cobotgear_cli.safety.pfl import REGION_LIMITS
+from cobotgear_cli.safety.limits import REGION_LIMITS
 from cobotgear_cli.sim.bullet import pb
 from cobotgear_cli.sim.human_bodies import LAG_STEPS
 from cobotgear_cli.sim.setup import forget_worlds, world_for

@@ -3,7 +3,12 @@ physics step (``sim/loop.py``), and contacts are queried only near the robot: bo
 leave a run's row unchanged to the bit. Checked on a crossing episode with contacts by
 widening the margin so that everything runs every step; the negative control shrinks it
 below zero, so that the human moves only at the samples and no contact is watched, and
-the row must change."""
+the row must change.
+
+Exact for kinematic human bodies (``human.yielding = false``), which this test uses. A
+yielding body (I30) is driven by its constraint near the robot, four steps behind its pose,
+and put at its pose when far: there the choice of "near" is part of the model, not an
+optimization, and the trace's clearance moves with it."""
 
 from __future__ import annotations
 
@@ -20,7 +25,7 @@ from cobotgear_cli.study.request import EvaluationRequest
 EPISODE = 2
 #: free drive on the printed distance (I27): with the surface gap this intercept meets free
 #: drive before the tool and has no contact left to watch
-PRINTED_FREE_DRIVE = ("controller.free_drive_distance=centre",)
+PRINTED_FREE_DRIVE = ("controller.free_drive_distance=centre", "human.yielding=false")
 
 
 @pytest.fixture(scope="module")

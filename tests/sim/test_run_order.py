@@ -4,8 +4,11 @@ Every worker reuses one PyBullet world (building one costs about 0.3 s), and the
 whole-arm bodies are added and removed per episode. With PyBullet's unsorted overlapping
 pairs the contact solve order followed the pair cache's history, so a mocap episode in
 which the body throws its arm into the robot gave another path after another episode
-(113 m fresh, 171 m after episode 100). The world sorts the pairs (``sim/world.py``);
-the negative control switches the sorting off and must see the history leak in.
+(113 m fresh, 171 m after episode 100). The world sorts the pairs (``sim/world.py``).
+With yielding human bodies (I30) that episode no longer throws the arm, and unsorted pairs
+no longer show a leak on it; the negative control is the leak that is known and kept off
+by default: the robot's protective stop (I31), with which the same episode differs when
+it runs after itself.
 """
 
 from __future__ import annotations
@@ -22,6 +25,8 @@ from cobotgear_cli.study.request import EvaluationRequest
 
 #: a mocap episode whose contacts are chaotic enough to show a different solve order
 PROBE, BEFORE = 101, 100
+#: the robot's protective stop on UR's general limits (I31, off by default)
+STOP_ON = ("robot.safety_stop.enabled=true",)
 
 
 @pytest.fixture(scope="module")
@@ -32,6 +37,12 @@ def jobs():
         for j in episode_jobs(EvaluationRequest("triangle", PROBE + 1, ("none",)))
         if j.episode in want
     }
+
+
+@pytest.fixture(scope="module")
+def jobs_with_stop():
+    req = EvaluationRequest("triangle", PROBE + 1, ("none",), sets=STOP_ON)
+    return {j.episode: j for j in episode_jobs(req) if j.episode in {PROBE, BEFORE}}
 
 
 def _fresh_world(job, sorted_pairs: bool) -> None:
@@ -73,6 +84,10 @@ def test_an_episode_gives_the_same_row_after_another(jobs):
     assert _same(after, fresh)
 
 
-def test_negative_control_unsorted_pairs_leak_the_history(jobs):
-    fresh, after = _fresh_then_after(jobs, sorted_pairs=False)
+def test_negative_control_the_robot_s_protective_stop_leaks_the_history(jobs_with_stop):
+    """The known leak that keeps ``robot.safety_stop`` off by default (I31): a run that
+    ends stopped, the robot pinned at its effort limits, leaves solver state in the reused
+    world, and the same episode run again after it differs in its last digits."""
+    fresh, after = _fresh_then_after(jobs_with_stop, sorted_pairs=True)
+    assert fresh["safety_stops"] > 0
     assert not _same(after, fresh)

@@ -8,10 +8,12 @@ from cobotgear_cli.study.ablation import READINGS, changed_runs, variants
 
 
 def test_every_reading_names_a_real_key_whose_printed_value_differs_from_the_default():
-    default = load_config("point-to-point")
+    # a reading may be the default of section III and a repair of the tasks (I27)
     for r in READINGS:
-        cfg = load_config("point-to-point", values=r.printed)
-        assert cfg.controller != default.controller, r.ref
+        assert any(
+            load_config(name, values=r.printed).controller != load_config(name).controller
+            for name in ("point-to-point", "triangle")
+        ), r.ref
         for key in r.printed:
             assert key.split(".", 1)[1] in ControllerParams.model_fields
 

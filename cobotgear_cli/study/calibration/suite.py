@@ -26,11 +26,15 @@ _FAR = np.array([0.0, 50.0, 0.0])
 
 @cache
 def geometry_cases() -> tuple[tuple[str, tuple, tuple, tuple], ...]:
-    """(name, start, goal, hand) of every case of the geometry suite (m)."""
+    """(name, start, goal, hand) of every case of the geometry suite (m) that the surrogate
+    can judge: a static hand that the robot must go around (``expect = "reach"``). The
+    occupied-goal cases (``blocked``, I26) need the link capsules and the moving-hand ones
+    a motion, which the point surrogate has not: PyBullet judges them."""
     cfg = load_config("geometries")
     return tuple(
         (p.name, p.start or cfg.task.start, p.goal or cfg.task.goal, p.position)
         for p in cfg.human.placements
+        if p.expect == "reach" and not p.human
     )
 
 
@@ -65,6 +69,6 @@ def suite_summary(
 
 def suite_failures(params: ControllerParams, period_s: float = 0.1) -> list[str]:
     """The cases that fail the suite's pass rule on the surrogate."""
-    cases = {name: (start, goal) for name, start, goal, _ in geometry_cases()}
+    cases = {name: (start, goal, "reach") for name, start, goal, _ in geometry_cases()}
     table = geometry_checks(suite_summary(params, period_s=period_s), cases)
     return [str(c) for c in table.loc[~table["passes"], "case"]]
