@@ -7,7 +7,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: help install constraints test lint format reproduce-figures bench calibrate clean
+.PHONY: help install constraints test lint format reproduce-figures ablate bench calibrate clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -40,8 +40,11 @@ format: $(STAMP) ## ruff format and autofix
 test: lint ## ruff, then the pytest suite (two processes: pytest-xdist)
 	$(BIN)/pytest -n 2
 
-reproduce-figures: $(STAMP) ## run every experiment and write results/ (figures, CSVs, results/README.md)
-	$(BIN)/cobotgear reproduce --out results
+reproduce-figures: $(STAMP) ## run every experiment and write results/ (figures, CSVs, results/README.md), the ablation aside
+	$(BIN)/cobotgear reproduce --out results --no-ablation
+
+ablate: $(STAMP) ## each reading of the paper switched back to the printed text (slow: about 80 min on 2 cores)
+	$(BIN)/cobotgear ablate --out results/ablation
 
 bench: $(STAMP) ## controller and loop cost ratios, sweep wall time
 	$(BIN)/cobotgear bench

@@ -97,18 +97,29 @@ small run, sized for `make reproduce-figures`; the 500-episode runs are below.
 {md}"""
 
 
-def long_evaluation(name: str, comparison_md: str, record: dict, kinds_md: str = "") -> str:
+def long_evaluation(
+    name: str, comparison_md: str, record: dict, kinds_md: str = "", current: bool = True
+) -> str:
     """The section of one long evaluation folder ``name`` (``results/evaluation-500*``):
     the command that made it, its wall time and cores (its ``run.json``), its table and,
-    when there is one, its per-kind table (``kinds.md``)."""
+    when there is one, its per-kind table (``kinds.md``). ``current`` False: the folder
+    was written by an earlier version of the tool (no ``events.csv``), and says so."""
     kinds = f"\nBy episode kind (`{name}/kinds.md`):\n\n{kinds_md.strip()}\n" if kinds_md else ""
+    old = (
+        ""
+        if current
+        else "\n**Made by an earlier version of the tool**: the folder has no `events.csv` "
+        "(the contact record of issue 17), so its numbers predate the yielding human, the "
+        "contact labels from the motion and the arrival rules; rerun the command to update "
+        "it.\n"
+    )
     return f"""
 ### `{name}`
 
 Made with `{record["command"]}` in {record["wall_time_s"]:.0f} s of wall time with
 {record["workers"]} workers on a {record["cpu_count"]}-core machine (`{name}/run.json`);
 the table is its `comparison.md`.
-
+{old}
 {comparison_md.strip()}
 {kinds}"""
 

@@ -127,7 +127,9 @@ def long_evaluations(out: Path) -> tuple[str, ...]:
             data = json.loads(record.read_text(encoding="utf-8"))
             kinds = d / "kinds.md"
             extra = kinds.read_text(encoding="utf-8") if kinds.is_file() else ""
-            sections.append(long_evaluation(d.name, md.read_text(encoding="utf-8"), data, extra))
+            text = md.read_text(encoding="utf-8")
+            current = (d / "events.csv").is_file()
+            sections.append(long_evaluation(d.name, text, data, extra, current))
     return tuple(sections)
 
 
