@@ -93,6 +93,7 @@ def run_surrogate(
     goal: np.ndarray,
     hand: np.ndarray,
     period_s: float = 0.1,
+    *,
     timeout_s: float = 30.0,
     settle_m: float = 0.002,
     rigid_end_m: float = WRIST3_TO_FLANGE_M + 0.1,
