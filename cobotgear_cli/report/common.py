@@ -65,8 +65,10 @@ def read_csv(
     required: tuple[str, ...],
     finite: tuple[str, ...] = (),
     numeric: tuple[str, ...] = (),
+    empty_ok: bool = False,
 ) -> pd.DataFrame:
-    """Read a CSV the tool wrote; InputFileError names the file and what is wrong.
+    """Read a CSV the tool wrote; InputFileError names the file and what is wrong (a file
+    without rows too, unless ``empty_ok``: an evaluation's events.csv without contacts).
 
     ``finite`` columns must hold a finite number in every row, ``numeric`` columns a
     number or nothing (the figures compute with them)."""
@@ -79,7 +81,7 @@ def read_csv(
     missing = [c for c in required if c not in df.columns]
     if missing:
         raise InputFileError(f"{path}: missing column(s) {', '.join(missing)}")
-    if df.empty:
+    if df.empty and not empty_ok:
         raise InputFileError(f"{path}: no rows")
     _check_numbers(path, df, finite, blank_ok=False)
     _check_numbers(path, df, numeric, blank_ok=True)

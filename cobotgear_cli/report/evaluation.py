@@ -145,19 +145,7 @@ def read_events(path: Path) -> pd.DataFrame | None:
     contact); InputFileError names the file and what is wrong."""
     if not path.is_file():
         return None
-    try:
-        df = pd.read_csv(path)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise InputFileError(f"{path}: not a readable CSV ({str(exc).splitlines()[0]})") from None
-    missing = [c for c in EVENT_REDRAW_COLUMNS if c not in df.columns]
-    if missing:
-        raise InputFileError(f"{path}: missing column(s) {', '.join(missing)}")
-    bad = pd.to_numeric(df["robot_speed_normal_mps"], errors="coerce").isna()
-    if bad.any():
-        raise InputFileError(
-            f"{path}: column robot_speed_normal_mps has a non-number in row {bad.idxmax() + 2}"
-        )
-    return df
+    return read_csv(path, EVENT_REDRAW_COLUMNS, finite=("robot_speed_normal_mps",), empty_ok=True)
 
 
 def redraw_evaluation(results_dir: Path) -> list[Path]:
